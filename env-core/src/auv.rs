@@ -1,0 +1,184 @@
+//! The AUV with two VBS in the vertical plane (MODEL.md sections 2-4, paper eqs. 13-19).
+
+use crate::hull::{drag_stations, HullGeometry};
+use crate::model::{Conditions, Dynamics, State, WaterColumn, M1, M2, Q, THETA, W, Z};
+use crate::params::{HydroPreset, Params};
+
+/// Dimensional hydrodynamic derivatives (the U-terms include U).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Derivatives {
+    pub z_wdot: f64,
+    pub z_qdot: f64,
+    pub m_wdot: f64,
+    pub m_qdot: f64,
+    pub z_w: f64,
+    pub z_q: f64,
+    pub m_w: f64,
+    pub m_q: f64,
+}
+
+impl Derivatives {
+    /// MODEL.md section 3, with h = rho0 / 2.
+    pub fn new(p: &Params, geometry: &HullGeometry) -> Self {
+        let d = &p.hydrodynamics;
+        let rho = p.water.density;
+        let h = 0.5 * rho;
+        let l = p.hull.length;
+        let u = d.surge_speed;
+        let (z_wdot, z_qdot, m_wdot, m_qdot) = match d.preset {
+            HydroPreset::Paper => (
+                d.z_wdot * h * l.powi(3),
+                d.z_qdot * h * l.powi(4),
+                d.m_wdot * h * l.powi(4),
+                d.m_qdot * h * l.powi(5),
+            ),
+            // Slender-body strip theory, m_a(x) = rho pi r(x)^2.
+            HydroPreset::Strip => (
+                -rho * geometry.volume,
+                rho * geometry.volume_first_moment,
+                rho * geometry.volume_first_moment,
+                -rho * geometry.volume_second_moment,
+            ),
+        };
+        Derivatives {
+            z_wdot,
+            z_qdot,
+            m_wdot,
+            m_qdot,
+            z_w: d.z_w * h * l * l * u,
+            z_q: d.z_q * h * l.powi(3) * u,
+            m_w: d.m_w * h * l.powi(3) * u,
+            m_q: d.m_q * h * l.powi(4) * u,
+        }
+    }
+}
+
+/// The AUV's constants, derived once from the parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Auv {
+    pub geometry: HullGeometry,
+    pub water: WaterColumn,
+    /// Neutral mass m = rho0 V0 (kg).
+    pub mass: f64,
+    /// Pitch inertia of the hull as a uniform solid (kg m^2).
+    pub pitch_inertia: f64,
+    pub derivatives: Derivatives,
+    pub surge_speed: f64,
+    pub cg_x: f64,
+    pub cb_x: f64,
+    pub cb_z: f64,
+    pub trim_moment: f64,
+    pub forward_arm: f64,
+    pub aft_arm: f64,
+    /// Inverse of the 2x2 rigid-body plus added mass matrix.
+    pub mass_matrix_inverse: [[f64; 2]; 2],
+    /// Drag stations: body x and quadrature weight times diameter.
+    pub station_x: Vec<f64>,
+    pub station_wb: Vec<f64>,
+}
+
+impl Auv {
+    pub fn new(p: &Params) -> Self {
+        let geometry = HullGeometry::new(&p.hull);
+        let rho0 = p.water.density;
+        let mass = rho0 * geometry.volume;
+        let pitch_inertia = rho0 * geometry.pitch_inertia_per_density;
+        let derivatives = Derivatives::new(p, &geometry);
+        let xg = p.mass.cg_x;
+        let m11 = mass - derivatives.z_wdot;
+        let m12 = -(mass * xg + derivatives.z_qdot);
+        let m21 = -(mass * xg + derivatives.m_wdot);
+        let m22 = pitch_inertia - derivatives.m_qdot;
+        let det = m11 * m22 - m12 * m21;
+        let mass_matrix_inverse = [[m22 / det, -m12 / det], [-m21 / det, m11 / det]];
+        let (station_x, station_wb) = drag_stations(&p.hull, geometry.cb_from_nose, p.hydrodynamics.quadrature_nodes);
+        Auv {
+            geometry,
+            water: WaterColumn::new(p),
+            mass,
+            pitch_inertia,
+            derivatives,
+            surge_speed: p.hydrodynamics.surge_speed,
+            cg_x: xg,
+            cb_x: p.mass.cb_x,
+            cb_z: p.mass.cb_z,
+            trim_moment: p.mass.trim_moment,
+            forward_arm: p.vbs.forward_tank_arm,
+            aft_arm: p.vbs.aft_tank_arm,
+            mass_matrix_inverse,
+            station_x,
+            station_wb,
+        }
+    }
+
+    /// Cross-flow drag (Z, M) for relative heave velocity w_r and pitch rate q, per unit
+    /// (1/2 rho C_D): returns (sum wb w_l|w_l|, sum wb w_l|w_l| x).
+    #[inline]
+    pub fn drag_sums(&self, w_r: f64, q: f64) -> (f64, f64) {
+        let mut force = 0.0;
+        let mut moment = 0.0;
+        for (x, wb) in self.station_x.iter().zip(&self.station_wb) {
+            let wl = w_r - x * q;
+            let f = wb * wl * wl.abs();
+            force += f;
+            moment += f * x;
+        }
+        (force, moment)
+    }
+
+    /// External force Z and moment M (without the inertial terms).
+    #[inline]
+    pub fn force_moment(&self, c: &Conditions, s: &State, t: f64) -> (f64, f64) {
+        let g = self.water.gravity;
+        let d = &self.derivatives;
+        let (w, q, theta, z) = (s[W], s[Q], s[THETA], s[Z]);
+        let (sin_t, cos_t) = libm::sincos(theta);
+        let rho = self.water.density(c.water_density, z);
+        let volume = self.water.volume(self.geometry.volume, c.water_density, z);
+        let weight = self.mass * g;
+        let buoyancy = rho * g * volume;
+        // (W - B) as g (m - rho V), so that a neutral vehicle in its own water is exactly neutral.
+        let net_weight = g * (self.mass - rho * volume);
+        let ballast_weight = g * (s[M1] + s[M2] + c.trim_mass - c.released_mass);
+        let w_r = w - WaterColumn::current(c, t);
+        let (drag_f, drag_m) = if c.drag_coefficient == 0.0 {
+            (0.0, 0.0)
+        } else {
+            self.drag_sums(w_r, q)
+        };
+        let half_rho_cd = 0.5 * rho * c.drag_coefficient;
+        let u = self.surge_speed;
+        let force =
+            d.z_w * w + (self.mass * u + d.z_q) * q + (net_weight + ballast_weight) * cos_t - half_rho_cd * drag_f;
+        let moment =
+            d.m_w * w + (d.m_q - self.mass * self.cg_x * u) * q + (self.cg_x * weight - self.cb_x * buoyancy) * cos_t
+                - (c.cg_z * weight - self.cb_z * buoyancy) * sin_t
+                + g * (-self.forward_arm * s[M1] + self.aft_arm * s[M2]) * cos_t
+                + half_rho_cd * drag_m
+                + self.trim_moment;
+        (force, moment)
+    }
+}
+
+impl Dynamics for Auv {
+    const TANKS: usize = 2;
+
+    fn water(&self) -> &WaterColumn {
+        &self.water
+    }
+
+    #[inline]
+    fn derivatives(&self, c: &Conditions, s: &State, flow: &[f64; 2], t: f64) -> State {
+        let (force, moment) = self.force_moment(c, s, t);
+        let mi = &self.mass_matrix_inverse;
+        let (sin_t, cos_t) = libm::sincos(s[THETA]);
+        [
+            mi[0][0] * force + mi[0][1] * moment,
+            mi[1][0] * force + mi[1][1] * moment,
+            s[Q],
+            -self.surge_speed * sin_t + s[W] * cos_t,
+            flow[0],
+            flow[1],
+        ]
+    }
+}

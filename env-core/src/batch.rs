@@ -1,0 +1,840 @@
+//! The batched stepper: N environments stepped together by one control period.
+
+use crate::auv::Auv;
+use crate::buoy::Buoy;
+use crate::error::{Error, Result};
+use crate::layout::{blocks_for, Lane, BLOCK, BLOCK_LEN};
+use crate::model::{rk4_step, Conditions, Dynamics, State, M1, M2, Q, THETA, W, Z};
+use crate::params::{ObservationMode, Params, Vehicle};
+use crate::pump::{Pump, PumpState};
+use crate::rng::{self, Stream};
+use crate::sensors::{self, Biases, Readings, Truth};
+use serde::{Deserialize, Serialize};
+
+/// Observation length of the AUV: [depth error, depth, heave velocity, pitch, pitch rate,
+/// ballast 1, ballast 2, pump flow 1, pump flow 2], each scaled to [-1, 1].
+pub const AUV_OBS_DIM: usize = 9;
+/// Observation length of the buoy: [depth error, depth, heave velocity, ballast, pump flow].
+pub const BUOY_OBS_DIM: usize = 5;
+
+/// Caller-provided output buffers of one step, one row per environment (`ballast` and
+/// `pump_flow` hold `tanks` values per row, `obs` holds `obs_dim`).
+#[derive(Debug)]
+pub struct StepBuffers<'a> {
+    pub obs: &'a mut [f32],
+    pub reward: &'a mut [f64],
+    pub terminated: &'a mut [bool],
+    pub truncated: &'a mut [bool],
+    /// True depth (m).
+    pub depth: &'a mut [f64],
+    pub heave_velocity: &'a mut [f64],
+    pub pitch: &'a mut [f64],
+    pub pitch_rate: &'a mut [f64],
+    /// True ballast per tank (kg from neutral).
+    pub ballast: &'a mut [f64],
+    /// True pump flow per tank at the end of the step (kg/s, positive floods).
+    pub pump_flow: &'a mut [f64],
+    /// Electrical pump energy used in this step (J), both pumps.
+    pub step_energy: &'a mut [f64],
+    /// True depth minus target depth (m).
+    pub depth_error: &'a mut [f64],
+    /// The reward's three terms (each >= 0; reward = -(sum)).
+    pub reward_depth: &'a mut [f64],
+    pub reward_energy: &'a mut [f64],
+    pub reward_pitch: &'a mut [f64],
+}
+
+impl<'a> StepBuffers<'a> {
+    fn split_at(self, envs: usize, obs_dim: usize, tanks: usize) -> (StepBuffers<'a>, StepBuffers<'a>) {
+        macro_rules! split {
+            ($($f:ident * $k:expr),*) => {{
+                $(let $f = self.$f.split_at_mut(envs * $k);)*
+                (StepBuffers { $($f: $f.0,)* }, StepBuffers { $($f: $f.1,)* })
+            }};
+        }
+        split!(
+            obs * obs_dim,
+            reward * 1,
+            terminated * 1,
+            truncated * 1,
+            depth * 1,
+            heave_velocity * 1,
+            pitch * 1,
+            pitch_rate * 1,
+            ballast * tanks,
+            pump_flow * tanks,
+            step_energy * 1,
+            depth_error * 1,
+            reward_depth * 1,
+            reward_energy * 1,
+            reward_pitch * 1
+        )
+    }
+
+    fn check(&self, n: usize, obs_dim: usize, tanks: usize) -> Result<()> {
+        let lens = [
+            ("obs", self.obs.len(), n * obs_dim),
+            ("reward", self.reward.len(), n),
+            ("terminated", self.terminated.len(), n),
+            ("truncated", self.truncated.len(), n),
+            ("depth", self.depth.len(), n),
+            ("heave_velocity", self.heave_velocity.len(), n),
+            ("pitch", self.pitch.len(), n),
+            ("pitch_rate", self.pitch_rate.len(), n),
+            ("ballast", self.ballast.len(), n * tanks),
+            ("pump_flow", self.pump_flow.len(), n * tanks),
+            ("step_energy", self.step_energy.len(), n),
+            ("depth_error", self.depth_error.len(), n),
+            ("reward_depth", self.reward_depth.len(), n),
+            ("reward_energy", self.reward_energy.len(), n),
+            ("reward_pitch", self.reward_pitch.len(), n),
+        ];
+        for (name, got, expected) in lens {
+            if got != expected {
+                return Err(Error::Shape {
+                    name: name.into(),
+                    expected: expected.to_string(),
+                    got: got.to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Owned output buffers, for callers that do not bring their own.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepOutput {
+    pub obs: Vec<f32>,
+    pub reward: Vec<f64>,
+    pub terminated: Vec<bool>,
+    pub truncated: Vec<bool>,
+    pub depth: Vec<f64>,
+    pub heave_velocity: Vec<f64>,
+    pub pitch: Vec<f64>,
+    pub pitch_rate: Vec<f64>,
+    pub ballast: Vec<f64>,
+    pub pump_flow: Vec<f64>,
+    pub step_energy: Vec<f64>,
+    pub depth_error: Vec<f64>,
+    pub reward_depth: Vec<f64>,
+    pub reward_energy: Vec<f64>,
+    pub reward_pitch: Vec<f64>,
+}
+
+impl StepOutput {
+    pub fn new(env: &BatchEnv) -> Self {
+        let n = env.num_envs();
+        let t = env.tanks();
+        StepOutput {
+            obs: vec![0.0; n * env.obs_dim()],
+            reward: vec![0.0; n],
+            terminated: vec![false; n],
+            truncated: vec![false; n],
+            depth: vec![0.0; n],
+            heave_velocity: vec![0.0; n],
+            pitch: vec![0.0; n],
+            pitch_rate: vec![0.0; n],
+            ballast: vec![0.0; n * t],
+            pump_flow: vec![0.0; n * t],
+            step_energy: vec![0.0; n],
+            depth_error: vec![0.0; n],
+            reward_depth: vec![0.0; n],
+            reward_energy: vec![0.0; n],
+            reward_pitch: vec![0.0; n],
+        }
+    }
+
+    pub fn buffers(&mut self) -> StepBuffers<'_> {
+        StepBuffers {
+            obs: &mut self.obs,
+            reward: &mut self.reward,
+            terminated: &mut self.terminated,
+            truncated: &mut self.truncated,
+            depth: &mut self.depth,
+            heave_velocity: &mut self.heave_velocity,
+            pitch: &mut self.pitch,
+            pitch_rate: &mut self.pitch_rate,
+            ballast: &mut self.ballast,
+            pump_flow: &mut self.pump_flow,
+            step_energy: &mut self.step_energy,
+            depth_error: &mut self.depth_error,
+            reward_depth: &mut self.reward_depth,
+            reward_energy: &mut self.reward_energy,
+            reward_pitch: &mut self.reward_pitch,
+        }
+    }
+}
+
+/// The plant behind a batch.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plant {
+    Auv(Auv),
+    Buoy(Buoy),
+}
+
+/// What the kernel needs besides the per-environment data; shared read-only by all threads.
+struct Kernel<'p, D: Dynamics> {
+    dynamics: &'p D,
+    params: &'p Params,
+    pump: &'p Pump,
+    substeps: usize,
+}
+
+/// N environments in struct-of-arrays blocks, stepped together.
+pub struct BatchEnv {
+    params: Params,
+    plant: Plant,
+    pump: Pump,
+    num_envs: usize,
+    data: Vec<f64>,
+    rngs: Vec<Stream>,
+    threads: usize,
+    pool: Option<rayon::ThreadPool>,
+}
+
+impl std::fmt::Debug for BatchEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BatchEnv")
+            .field("vehicle", &self.params.vehicle)
+            .field("num_envs", &self.num_envs)
+            .field("threads", &self.threads)
+            .finish()
+    }
+}
+
+impl Clone for BatchEnv {
+    fn clone(&self) -> Self {
+        let mut env = BatchEnv {
+            params: self.params.clone(),
+            plant: self.plant.clone(),
+            pump: self.pump.clone(),
+            num_envs: self.num_envs,
+            data: self.data.clone(),
+            rngs: self.rngs.clone(),
+            threads: 1,
+            pool: None,
+        };
+        env.set_threads(self.threads).expect("thread count was valid");
+        env
+    }
+}
+
+/// Serialisable state of a batch: enough to continue bit-identically.
+#[derive(Serialize, Deserialize)]
+struct Snapshot {
+    params: Params,
+    num_envs: usize,
+    threads: usize,
+    data: Vec<f64>,
+    rngs: Vec<Stream>,
+}
+
+impl BatchEnv {
+    /// A batch of `num_envs` environments; environment i starts on the stream of seed
+    /// `seed + i` and is reset once (call [`BatchEnv::reset`] to get the first observation).
+    pub fn new(params: Params, num_envs: usize, seed: u64) -> Result<Self> {
+        params.validate()?;
+        if num_envs == 0 || num_envs > 1 << 24 {
+            return Err(Error::InvalidOption {
+                name: "num_envs".into(),
+                message: format!("must be between 1 and {}, got {num_envs}", 1 << 24),
+            });
+        }
+        let plant = match params.vehicle {
+            Vehicle::Auv => Plant::Auv(Auv::new(&params)),
+            Vehicle::Buoy => Plant::Buoy(Buoy::new(&params)),
+        };
+        let blocks = blocks_for(num_envs);
+        let mut env = BatchEnv {
+            pump: Pump::new(&params.vbs),
+            plant,
+            num_envs,
+            data: vec![0.0; blocks * BLOCK_LEN],
+            rngs: (0..blocks * BLOCK)
+                .map(|i| rng::stream(seed.wrapping_add(i as u64)))
+                .collect(),
+            threads: 1,
+            pool: None,
+            params,
+        };
+        let mut obs = vec![0.0; num_envs * env.obs_dim()];
+        env.reset(&vec![true; num_envs], &vec![None; num_envs], &mut obs)?;
+        Ok(env)
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+    pub fn num_envs(&self) -> usize {
+        self.num_envs
+    }
+    pub fn tanks(&self) -> usize {
+        self.params.tanks()
+    }
+    pub fn obs_dim(&self) -> usize {
+        match self.params.vehicle {
+            Vehicle::Auv => AUV_OBS_DIM,
+            Vehicle::Buoy => BUOY_OBS_DIM,
+        }
+    }
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Step over `threads` worker threads (1: the calling thread). Results do not depend on it.
+    pub fn set_threads(&mut self, threads: usize) -> Result<()> {
+        if threads == 0 || threads > 256 {
+            return Err(Error::InvalidOption {
+                name: "threads".into(),
+                message: format!("must be between 1 and 256, got {threads}"),
+            });
+        }
+        self.pool = if threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| Error::InvalidOption {
+                        name: "threads".into(),
+                        message: format!("could not start {threads} threads: {e}"),
+                    })?,
+            )
+        } else {
+            None
+        };
+        self.threads = threads;
+        Ok(())
+    }
+
+    fn lane(&self, i: usize) -> Lane {
+        let (b, l) = (i / BLOCK, i % BLOCK);
+        Lane::load(&self.data[b * BLOCK_LEN..(b + 1) * BLOCK_LEN], l)
+    }
+
+    fn store_lane(&mut self, i: usize, lane: &Lane) {
+        let (b, l) = (i / BLOCK, i % BLOCK);
+        lane.store(&mut self.data[b * BLOCK_LEN..(b + 1) * BLOCK_LEN], l);
+    }
+
+    fn check_env(&self, i: usize) -> Result<()> {
+        if i >= self.num_envs {
+            return Err(Error::InvalidOption {
+                name: "env".into(),
+                message: format!("index {i} out of range for {} environments", self.num_envs),
+            });
+        }
+        Ok(())
+    }
+
+    /// The true plant state of environment i, [w, q, theta, z, m1, m2].
+    pub fn state(&self, i: usize) -> Result<State> {
+        self.check_env(i)?;
+        let l = self.lane(i);
+        Ok([l.heave_velocity, l.pitch_rate, l.pitch, l.depth, l.ballast1, l.ballast2])
+    }
+
+    /// Overwrite the plant state of environment i (for experiments and tests); the pumps,
+    /// clock and episode draws are kept. The state must be finite, depth >= 0, ballast in range.
+    pub fn set_state(&mut self, i: usize, s: State) -> Result<()> {
+        self.check_env(i)?;
+        let cap = self.params.vbs.tank_capacity;
+        if s.iter().any(|x| !x.is_finite()) || s[Z] < 0.0 || s[M1].abs() > cap || s[M2].abs() > cap {
+            return Err(Error::InvalidOption {
+                name: "state".into(),
+                message: format!("must be finite with depth >= 0 and ballast within [-{cap}, {cap}], got {s:?}"),
+            });
+        }
+        if self.params.vehicle == Vehicle::Buoy && (s[Q] != 0.0 || s[THETA] != 0.0 || s[M2] != 0.0) {
+            return Err(Error::InvalidOption {
+                name: "state".into(),
+                message: "the buoy has no pitch and one tank: q, theta and m2 must be 0".into(),
+            });
+        }
+        let mut l = self.lane(i);
+        (l.heave_velocity, l.pitch_rate, l.pitch, l.depth, l.ballast1, l.ballast2) =
+            (s[W], s[Q], s[THETA], s[Z], s[M1], s[M2]);
+        self.store_lane(i, &l);
+        Ok(())
+    }
+
+    /// Target depth of environment i's episode (m).
+    pub fn target_depth(&self, i: usize) -> Result<f64> {
+        self.check_env(i)?;
+        Ok(self.lane(i).target_depth)
+    }
+
+    /// Elapsed episode time of environment i (s).
+    pub fn time(&self, i: usize) -> Result<f64> {
+        self.check_env(i)?;
+        Ok(self.lane(i).time)
+    }
+
+    /// Total pump energy of environment i's episode so far (J).
+    pub fn episode_energy(&self, i: usize) -> Result<f64> {
+        self.check_env(i)?;
+        Ok(self.lane(i).energy_total)
+    }
+
+    /// Reset the environments where `mask` is true. `seeds[i] = Some(s)` restarts environment
+    /// i's stream at seed s; `None` continues its stream. Writes those environments'
+    /// observation rows into `obs` (n x obs_dim) and leaves the other rows untouched.
+    pub fn reset(&mut self, mask: &[bool], seeds: &[Option<u64>], obs: &mut [f32]) -> Result<()> {
+        let n = self.num_envs;
+        let dim = self.obs_dim();
+        if mask.len() != n {
+            return Err(Error::Shape {
+                name: "reset_mask".into(),
+                expected: n.to_string(),
+                got: mask.len().to_string(),
+            });
+        }
+        if seeds.len() != n {
+            return Err(Error::Shape {
+                name: "seeds".into(),
+                expected: n.to_string(),
+                got: seeds.len().to_string(),
+            });
+        }
+        if obs.len() != n * dim {
+            return Err(Error::Shape {
+                name: "obs".into(),
+                expected: (n * dim).to_string(),
+                got: obs.len().to_string(),
+            });
+        }
+        for i in 0..n {
+            if !mask[i] {
+                continue;
+            }
+            if let Some(seed) = seeds[i] {
+                self.rngs[i] = rng::stream(seed);
+            }
+            let mut lane = Lane::default();
+            let truth = {
+                let rng = &mut self.rngs[i];
+                draw_episode(&self.params, rng, &mut lane);
+                Truth::default()
+            };
+            let readings = sensors::read(
+                &mut self.rngs[i],
+                &self.params.sensors,
+                lane.noise_scale,
+                &biases_of(&lane),
+                &truth,
+            );
+            write_obs(
+                &self.params,
+                &self.pump,
+                &lane,
+                &readings,
+                &mut obs[i * dim..(i + 1) * dim],
+            );
+            self.store_lane(i, &lane);
+        }
+        Ok(())
+    }
+
+    /// Step every environment by one control period under `actions` (n x tanks pump commands
+    /// in [-1, 1]; values outside are clipped, NaN or infinite ones are refused before anything
+    /// changes). Fills `out`; allocates nothing.
+    pub fn step(&mut self, actions: &[f64], out: StepBuffers<'_>) -> Result<()> {
+        let n = self.num_envs;
+        let tanks = self.tanks();
+        let dim = self.obs_dim();
+        if actions.len() != n * tanks {
+            return Err(Error::Shape {
+                name: "actions".into(),
+                expected: format!("{} ({n} environments x {tanks} pumps)", n * tanks),
+                got: actions.len().to_string(),
+            });
+        }
+        if let Some(k) = actions.iter().position(|a| !a.is_finite()) {
+            return Err(Error::NonFiniteAction {
+                env: k / tanks,
+                pump: k % tanks,
+                value: actions[k],
+            });
+        }
+        out.check(n, dim, tanks)?;
+        match &self.plant {
+            Plant::Auv(d) => {
+                let k = Kernel {
+                    dynamics: d,
+                    params: &self.params,
+                    pump: &self.pump,
+                    substeps: self.params.substeps(),
+                };
+                run(
+                    &k,
+                    self.pool.as_ref(),
+                    self.threads,
+                    &mut self.data,
+                    &mut self.rngs,
+                    actions,
+                    out,
+                    n,
+                    dim,
+                    tanks,
+                );
+            }
+            Plant::Buoy(d) => {
+                let k = Kernel {
+                    dynamics: d,
+                    params: &self.params,
+                    pump: &self.pump,
+                    substeps: self.params.substeps(),
+                };
+                run(
+                    &k,
+                    self.pool.as_ref(),
+                    self.threads,
+                    &mut self.data,
+                    &mut self.rngs,
+                    actions,
+                    out,
+                    n,
+                    dim,
+                    tanks,
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// Everything needed to continue bit-identically, as JSON.
+    pub fn snapshot(&self) -> String {
+        let snap = Snapshot {
+            params: self.params.clone(),
+            num_envs: self.num_envs,
+            threads: self.threads,
+            data: self.data.clone(),
+            rngs: self.rngs.clone(),
+        };
+        serde_json::to_string(&snap).expect("snapshot serialises")
+    }
+
+    /// Rebuild a batch from [`BatchEnv::snapshot`].
+    pub fn restore(json: &str) -> Result<Self> {
+        let snap: Snapshot = serde_json::from_str(json).map_err(|e| Error::Snapshot(e.to_string()))?;
+        let mut env = BatchEnv::new(snap.params, snap.num_envs, 0)?;
+        if snap.data.len() != env.data.len() || snap.rngs.len() != env.rngs.len() {
+            return Err(Error::Snapshot("data length does not match num_envs".into()));
+        }
+        env.data = snap.data;
+        env.rngs = snap.rngs;
+        env.set_threads(snap.threads)?;
+        Ok(env)
+    }
+}
+
+fn biases_of(l: &Lane) -> Biases {
+    Biases {
+        depth: l.bias_depth,
+        heave_velocity: l.bias_heave_velocity,
+        pitch: l.bias_pitch,
+        pitch_rate: l.bias_pitch_rate,
+        ballast_scale: [l.ballast_scale1, l.ballast_scale2],
+        pump_flow: [l.flow_bias1, l.flow_bias2],
+    }
+}
+
+/// Fresh episode: state at the surface, neutrally ballasted, at rest; the per-episode draws in a
+/// fixed order (target, randomisation, current, payload, sensor biases).
+fn draw_episode(p: &Params, rng: &mut Stream, lane: &mut Lane) {
+    *lane = Lane::default();
+    lane.target_depth = match p.episode.target_depth_range {
+        Some(range) => rng::uniform_in(rng, range),
+        None => p.episode.target_depth,
+    };
+    let drag_coefficient = match p.vehicle {
+        Vehicle::Auv => p.hydrodynamics.drag_coefficient,
+        Vehicle::Buoy => p.buoy.drag_coefficient,
+    };
+    let r = &p.randomization;
+    if r.enabled {
+        lane.drag_coefficient = drag_coefficient * rng::uniform_in(rng, r.drag_scale);
+        lane.cg_z = rng::uniform_in(rng, r.cg_z);
+        lane.trim_mass = p.mass.trim_mass + rng::uniform_in(rng, r.trim_mass);
+        lane.water_density = rng::uniform_in(rng, r.water_density);
+        lane.noise_scale = rng::uniform_in(rng, r.noise_scale);
+    } else {
+        lane.drag_coefficient = drag_coefficient;
+        lane.cg_z = p.mass.cg_z;
+        lane.trim_mass = p.mass.trim_mass;
+        lane.water_density = p.water.density;
+        lane.noise_scale = 1.0;
+    }
+    let c = &p.water.current;
+    if c.enabled {
+        lane.current_amplitude = rng::uniform_in(rng, c.amplitude);
+        lane.current_omega = 2.0 * std::f64::consts::PI / rng::uniform_in(rng, c.period);
+        lane.current_phase = 2.0 * std::f64::consts::PI * rng::uniform(rng);
+    }
+    let pl = &p.water.payload;
+    if pl.enabled {
+        lane.payload_mass = rng::uniform_in(rng, pl.mass);
+        lane.payload_time = rng::uniform_in(rng, pl.release_time);
+    }
+    let b = sensors::draw_biases(rng, &p.sensors, lane.noise_scale);
+    lane.bias_depth = b.depth;
+    lane.bias_heave_velocity = b.heave_velocity;
+    lane.bias_pitch = b.pitch;
+    lane.bias_pitch_rate = b.pitch_rate;
+    lane.ballast_scale1 = b.ballast_scale[0];
+    lane.ballast_scale2 = b.ballast_scale[1];
+    lane.flow_bias1 = b.pump_flow[0];
+    lane.flow_bias2 = b.pump_flow[1];
+}
+
+#[inline]
+fn scaled(x: f64, scale: f64) -> f32 {
+    (x / scale).clamp(-1.0, 1.0) as f32
+}
+
+/// The observation row from readings (sensor mode) or from the lane's true state (state mode).
+fn write_obs(p: &Params, pump: &Pump, lane: &Lane, readings: &Readings, row: &mut [f32]) {
+    let o = &p.observation;
+    let r = match o.mode {
+        ObservationMode::Sensors => *readings,
+        ObservationMode::State => Readings {
+            depth: lane.depth,
+            heave_velocity: lane.heave_velocity,
+            pitch: lane.pitch,
+            pitch_rate: lane.pitch_rate,
+            ballast: [lane.ballast1, lane.ballast2],
+            pump_flow: [lane.flow1, lane.flow2],
+        },
+    };
+    let cap = pump.capacity;
+    let qmax = pump.max_flow;
+    row[0] = scaled(r.depth - lane.target_depth, o.depth_error_scale);
+    row[1] = scaled(r.depth, o.depth_scale);
+    row[2] = scaled(r.heave_velocity, o.heave_velocity_scale);
+    match p.vehicle {
+        Vehicle::Auv => {
+            row[3] = scaled(r.pitch, o.pitch_scale);
+            row[4] = scaled(r.pitch_rate, o.pitch_rate_scale);
+            row[5] = scaled(r.ballast[0], cap);
+            row[6] = scaled(r.ballast[1], cap);
+            row[7] = scaled(r.pump_flow[0], qmax);
+            row[8] = scaled(r.pump_flow[1], qmax);
+        }
+        Vehicle::Buoy => {
+            row[3] = scaled(r.ballast[0], cap);
+            row[4] = scaled(r.pump_flow[0], qmax);
+        }
+    }
+}
+
+/// Split the batch into contiguous block ranges, one per thread, and step each.
+#[allow(clippy::too_many_arguments)]
+fn run<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    pool: Option<&rayon::ThreadPool>,
+    threads: usize,
+    data: &mut [f64],
+    rngs: &mut [Stream],
+    actions: &[f64],
+    out: StepBuffers<'_>,
+    n: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    match pool {
+        Some(pool) if blocks_for(n) > 1 => pool.install(|| split(k, threads, data, rngs, actions, out, n, dim, tanks)),
+        _ => step_range(k, data, rngs, actions, out, n, dim, tanks),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn split<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    parts: usize,
+    data: &mut [f64],
+    rngs: &mut [Stream],
+    actions: &[f64],
+    out: StepBuffers<'_>,
+    n: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    let blocks = blocks_for(n);
+    if parts <= 1 || blocks <= 1 {
+        return step_range(k, data, rngs, actions, out, n, dim, tanks);
+    }
+    let left_parts = parts / 2;
+    let left_blocks = (blocks * left_parts / parts).max(1);
+    let left_envs = left_blocks * BLOCK;
+    let (d0, d1) = data.split_at_mut(left_blocks * BLOCK_LEN);
+    let (r0, r1) = rngs.split_at_mut(left_envs);
+    let (a0, a1) = actions.split_at(left_envs * tanks);
+    let (o0, o1) = out.split_at(left_envs, dim, tanks);
+    rayon::join(
+        || split(k, left_parts, d0, r0, a0, o0, left_envs, dim, tanks),
+        || split(k, parts - left_parts, d1, r1, a1, o1, n - left_envs, dim, tanks),
+    );
+}
+
+/// Step environments [0, n) of a contiguous range (local indices).
+#[allow(clippy::too_many_arguments)]
+fn step_range<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    data: &mut [f64],
+    rngs: &mut [Stream],
+    actions: &[f64],
+    out: StepBuffers<'_>,
+    n: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    for (b, block) in data.chunks_exact_mut(BLOCK_LEN).enumerate() {
+        for l in 0..BLOCK {
+            let i = b * BLOCK + l;
+            if i >= n {
+                return;
+            }
+            let mut lane = Lane::load(block, l);
+            let mut cmd = [0.0; 2];
+            for (t, c) in cmd.iter_mut().enumerate().take(tanks) {
+                *c = actions[i * tanks + t].clamp(-1.0, 1.0);
+            }
+            let row = step_lane(k, &mut lane, &mut rngs[i], cmd);
+            lane.store(block, l);
+            row.write(k.params, k.pump, &lane, &mut out.obs[i * dim..(i + 1) * dim]);
+            out.reward[i] = row.reward;
+            out.terminated[i] = row.terminated;
+            out.truncated[i] = row.truncated;
+            out.depth[i] = lane.depth;
+            out.heave_velocity[i] = lane.heave_velocity;
+            out.pitch[i] = lane.pitch;
+            out.pitch_rate[i] = lane.pitch_rate;
+            let flows = [lane.flow1, lane.flow2];
+            let ballast = [lane.ballast1, lane.ballast2];
+            for t in 0..tanks {
+                out.ballast[i * tanks + t] = ballast[t];
+                out.pump_flow[i * tanks + t] = flows[t];
+            }
+            out.step_energy[i] = row.energy;
+            out.depth_error[i] = lane.depth - lane.target_depth;
+            out.reward_depth[i] = row.reward_terms[0];
+            out.reward_energy[i] = row.reward_terms[1];
+            out.reward_pitch[i] = row.reward_terms[2];
+        }
+    }
+}
+
+/// Results of one lane's step besides its new state.
+struct Row {
+    readings: Readings,
+    reward: f64,
+    reward_terms: [f64; 3],
+    energy: f64,
+    terminated: bool,
+    truncated: bool,
+}
+
+impl Row {
+    fn write(&self, p: &Params, pump: &Pump, lane: &Lane, obs: &mut [f32]) {
+        write_obs(p, pump, lane, &self.readings, obs);
+    }
+}
+
+#[inline]
+fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, rng: &mut Stream, cmd: [f64; 2]) -> Row {
+    let p = k.params;
+    let dt = p.timing.physics_step;
+    let cap = p.vbs.tank_capacity;
+    let water = k.dynamics.water();
+    let mut s: State = [
+        lane.heave_velocity,
+        lane.pitch_rate,
+        lane.pitch,
+        lane.depth,
+        lane.ballast1,
+        lane.ballast2,
+    ];
+    let mut pumps = [
+        PumpState {
+            flow: lane.flow1,
+            valve: lane.valve1,
+            switch_left: lane.switch_left1,
+            switch_to: lane.switch_to1,
+        },
+        PumpState {
+            flow: lane.flow2,
+            valve: lane.valve2,
+            switch_left: lane.switch_left2,
+            switch_to: lane.switch_to2,
+        },
+    ];
+    let t0 = lane.steps * p.timing.control_period;
+    let mut energy = 0.0;
+    let mut c = Conditions {
+        drag_coefficient: lane.drag_coefficient,
+        cg_z: lane.cg_z,
+        trim_mass: lane.trim_mass,
+        water_density: lane.water_density,
+        current_amplitude: lane.current_amplitude,
+        current_omega: lane.current_omega,
+        current_phase: lane.current_phase,
+        released_mass: 0.0,
+    };
+    for j in 0..k.substeps {
+        let t = t0 + j as f64 * dt;
+        c.released_mass = if lane.payload_mass > 0.0 && t >= lane.payload_time {
+            lane.payload_mass
+        } else {
+            0.0
+        };
+        let pressure = water.pressure(lane.water_density, s[Z]);
+        let mut flow = [0.0; 2];
+        for tank in 0..D::TANKS {
+            flow[tank] = k.pump.advance(&mut pumps[tank], cmd[tank], s[M1 + tank], pressure, dt);
+            energy += k.pump.power(flow[tank], pressure, lane.water_density) * dt;
+        }
+        rk4_step(k.dynamics, &c, &mut s, &flow, t, dt, cap);
+    }
+    lane.steps += 1.0;
+    lane.time = lane.steps * p.timing.control_period;
+    (
+        lane.heave_velocity,
+        lane.pitch_rate,
+        lane.pitch,
+        lane.depth,
+        lane.ballast1,
+        lane.ballast2,
+    ) = (s[W], s[Q], s[THETA], s[Z], s[M1], s[M2]);
+    (lane.flow1, lane.valve1, lane.switch_left1, lane.switch_to1) =
+        (pumps[0].flow, pumps[0].valve, pumps[0].switch_left, pumps[0].switch_to);
+    (lane.flow2, lane.valve2, lane.switch_left2, lane.switch_to2) =
+        (pumps[1].flow, pumps[1].valve, pumps[1].switch_left, pumps[1].switch_to);
+    lane.energy_total += energy;
+
+    let truth = Truth {
+        depth: s[Z],
+        heave_velocity: s[W],
+        pitch: s[THETA],
+        pitch_rate: s[Q],
+        ballast: [s[M1], s[M2]],
+        pump_flow: [pumps[0].flow, pumps[1].flow],
+    };
+    let readings = sensors::read(rng, &p.sensors, lane.noise_scale, &biases_of(lane), &truth);
+    let rw = &p.reward;
+    let terms = [
+        rw.depth_weight * (s[Z] - lane.target_depth).abs() / rw.depth_scale,
+        rw.energy_weight * energy / rw.energy_scale,
+        rw.pitch_weight * s[THETA].abs() / rw.pitch_scale,
+    ];
+    Row {
+        readings,
+        reward: -(terms[0] + terms[1] + terms[2]),
+        reward_terms: terms,
+        energy,
+        terminated: s[Z] >= p.episode.crush_depth,
+        truncated: lane.time >= p.episode.max_time - 1e-9,
+    }
+}

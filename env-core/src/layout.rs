@@ -1,0 +1,94 @@
+//! Struct-of-arrays storage in blocks ("AoSoA"): environments are grouped in blocks of
+//! [`BLOCK`] lanes, and within a block each field is a contiguous run of BLOCK values. A block
+//! range is one contiguous slice, so splitting the batch over threads is a `split_at_mut`, and
+//! a field across the lanes of a block is a unit-stride array.
+
+/// Lanes per block.
+pub const BLOCK: usize = 16;
+
+macro_rules! lane_fields {
+    ($($name:ident),* $(,)?) => {
+        /// One environment's fields, loaded from its block for the step and stored back after.
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub struct Lane {
+            $(pub $name: f64,)*
+        }
+
+        /// Number of f64 fields per environment.
+        pub const FIELDS: usize = [$(stringify!($name)),*].len();
+
+        impl Lane {
+            #[inline]
+            pub fn load(block: &[f64], lane: usize) -> Lane {
+                let mut k = 0usize;
+                $(
+                    let $name = block[k * BLOCK + lane];
+                    k += 1;
+                )*
+                debug_assert_eq!(k, FIELDS);
+                Lane { $($name,)* }
+            }
+
+            #[inline]
+            pub fn store(&self, block: &mut [f64], lane: usize) {
+                let mut k = 0usize;
+                $(
+                    block[k * BLOCK + lane] = self.$name;
+                    k += 1;
+                )*
+                debug_assert_eq!(k, FIELDS);
+            }
+        }
+    };
+}
+
+lane_fields!(
+    // Plant state.
+    heave_velocity,
+    pitch_rate,
+    pitch,
+    depth,
+    ballast1,
+    ballast2,
+    // Pumps.
+    flow1,
+    flow2,
+    valve1,
+    valve2,
+    switch_left1,
+    switch_left2,
+    switch_to1,
+    switch_to2,
+    // Clock and accounts.
+    time,
+    steps,
+    energy_total,
+    // Episode draws.
+    target_depth,
+    drag_coefficient,
+    cg_z,
+    trim_mass,
+    water_density,
+    noise_scale,
+    current_amplitude,
+    current_omega,
+    current_phase,
+    payload_mass,
+    payload_time,
+    bias_depth,
+    bias_heave_velocity,
+    bias_pitch,
+    bias_pitch_rate,
+    ballast_scale1,
+    ballast_scale2,
+    flow_bias1,
+    flow_bias2,
+);
+
+/// f64 values per block.
+pub const BLOCK_LEN: usize = FIELDS * BLOCK;
+
+/// Blocks needed for n environments.
+pub fn blocks_for(n: usize) -> usize {
+    n.div_ceil(BLOCK)
+}

@@ -1,0 +1,140 @@
+//! What both plants share: the state layout, the water column, the per-episode draws the
+//! dynamics read, and the RK4 step with the surface condition.
+
+use crate::params::Params;
+
+/// Index of each state component in [`State`].
+pub const W: usize = 0;
+pub const Q: usize = 1;
+pub const THETA: usize = 2;
+pub const Z: usize = 3;
+pub const M1: usize = 4;
+pub const M2: usize = 5;
+
+/// [heave velocity w (m/s), pitch rate q (rad/s), pitch theta (rad), depth z (m),
+/// ballast m1, m2 (kg from neutral)]. The buoy uses w, z and m1; its other entries stay zero.
+pub type State = [f64; 6];
+
+/// Per-episode quantities the equations of motion read (domain randomisation, disturbances).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Conditions {
+    pub drag_coefficient: f64,
+    pub cg_z: f64,
+    pub trim_mass: f64,
+    /// Density of the water at the surface (kg/m^3).
+    pub water_density: f64,
+    pub current_amplitude: f64,
+    /// 2 pi / T_w (rad/s).
+    pub current_omega: f64,
+    pub current_phase: f64,
+    /// Mass released so far (kg); 0 before the payload release.
+    pub released_mass: f64,
+}
+
+/// The water column: density layer and hull compressibility.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaterColumn {
+    pub gravity: f64,
+    /// (density jump, centre depth, thickness) of the pycnocline, if any.
+    pub pycnocline: Option<(f64, f64, f64)>,
+    pub compressibility: f64,
+}
+
+impl WaterColumn {
+    pub fn new(p: &Params) -> Self {
+        let pc = &p.water.pycnocline;
+        WaterColumn {
+            gravity: p.water.gravity,
+            pycnocline: pc.enabled.then_some((pc.density_jump, pc.center_depth, pc.thickness)),
+            compressibility: p.water.hull_compressibility,
+        }
+    }
+
+    /// rho(z) (kg/m^3).
+    #[inline]
+    pub fn density(&self, surface_density: f64, z: f64) -> f64 {
+        match self.pycnocline {
+            Some((jump, centre, thickness)) => surface_density + jump * libm::tanh((z - centre) / thickness),
+            None => surface_density,
+        }
+    }
+
+    /// d rho / dz (kg/m^4).
+    pub fn density_gradient(&self, z: f64) -> f64 {
+        match self.pycnocline {
+            Some((jump, centre, thickness)) => {
+                let c = libm::cosh((z - centre) / thickness);
+                jump / (thickness * c * c)
+            }
+            None => 0.0,
+        }
+    }
+
+    /// Gauge pressure p(z) = rho0 g z (Pa), zero above the surface.
+    #[inline]
+    pub fn pressure(&self, surface_density: f64, z: f64) -> f64 {
+        surface_density * self.gravity * z.max(0.0)
+    }
+
+    /// Displaced volume V(z) = V0 (1 - kappa p(z)).
+    #[inline]
+    pub fn volume(&self, v0: f64, surface_density: f64, z: f64) -> f64 {
+        if self.compressibility == 0.0 {
+            v0
+        } else {
+            v0 * (1.0 - self.compressibility * self.pressure(surface_density, z))
+        }
+    }
+
+    /// Vertical water velocity w_c(t), positive down.
+    #[inline]
+    pub fn current(c: &Conditions, t: f64) -> f64 {
+        if c.current_amplitude == 0.0 {
+            0.0
+        } else {
+            c.current_amplitude * libm::sin(c.current_omega * t + c.current_phase)
+        }
+    }
+}
+
+/// Equations of motion of a plant.
+pub trait Dynamics: Sync + Send {
+    /// Number of pumps and tanks.
+    const TANKS: usize;
+    /// The water column the plant is in.
+    fn water(&self) -> &WaterColumn;
+    /// ds/dt at state s, time t, with the pump flows (kg/s) held.
+    fn derivatives(&self, c: &Conditions, s: &State, flow: &[f64; 2], t: f64) -> State;
+}
+
+/// One classic RK4 step of length dt, then the surface condition: at z <= 0 while rising the
+/// vehicle floats (z = 0, w = max(w, 0)). The ballast is kept within [-cap, cap].
+#[inline]
+pub fn rk4_step<D: Dynamics>(d: &D, c: &Conditions, s: &mut State, flow: &[f64; 2], t: f64, dt: f64, cap: f64) {
+    let k1 = d.derivatives(c, s, flow, t);
+    let s2 = axpy(s, 0.5 * dt, &k1);
+    let k2 = d.derivatives(c, &s2, flow, t + 0.5 * dt);
+    let s3 = axpy(s, 0.5 * dt, &k2);
+    let k3 = d.derivatives(c, &s3, flow, t + 0.5 * dt);
+    let s4 = axpy(s, dt, &k3);
+    let k4 = d.derivatives(c, &s4, flow, t + dt);
+    for i in 0..6 {
+        s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    // The flow is constant over the step, so the ballast is exact; rounding must not leave the tank.
+    s[M1] = s[M1].clamp(-cap, cap);
+    s[M2] = s[M2].clamp(-cap, cap);
+    if s[Z] <= 0.0 {
+        s[Z] = 0.0;
+        s[W] = s[W].max(0.0);
+    }
+}
+
+#[inline]
+fn axpy(s: &State, a: f64, k: &State) -> State {
+    let mut out = *s;
+    for i in 0..6 {
+        out[i] += a * k[i];
+    }
+    out
+}

@@ -1,0 +1,830 @@
+//! The parameter tree (MODEL.md's defaults), its JSON form and its validation.
+//!
+//! A parameter file is a JSON object with any subset of the tree: what it leaves out keeps the
+//! default of the vehicle it describes (`"vehicle": "auv"` or `"buoy"`). Unknown fields are
+//! rejected, and every value is checked; errors name the field, the value and the rule.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// Which plant the parameters describe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Vehicle {
+    /// The 3 m AUV with two VBS (MODEL.md sections 1-7).
+    Auv,
+    /// The stand-alone VBS in heave (MODEL.md section 8), one pump.
+    Buoy,
+}
+
+/// Source of the added-mass derivatives (MODEL.md section 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HydroPreset {
+    /// The paper's primed values made dimensional (the default).
+    Paper,
+    /// Slender-body strip theory of the hull for the added masses; U-terms keep the primed values.
+    Strip,
+}
+
+/// What the observation is built from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObservationMode {
+    /// The sensor readings (noise, bias, quantisation): what the vehicle measures.
+    Sensors,
+    /// The true state (privileged information).
+    State,
+}
+
+/// Myring hull profile (MODEL.md section 1). Lengths in m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hull {
+    pub length: f64,
+    pub max_diameter: f64,
+    pub nose_length: f64,
+    pub mid_length: f64,
+    pub tail_length: f64,
+    pub nose_exponent: f64,
+    pub tail_exponent: f64,
+}
+
+/// Mass properties beyond the neutral mass rho0 V0 (MODEL.md section 2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassProperties {
+    /// Centre of gravity, body x (m, forward positive).
+    pub cg_x: f64,
+    /// Centre of gravity, body z (m, down positive): the righting arm.
+    pub cg_z: f64,
+    /// Centre of buoyancy, body x (m).
+    pub cb_x: f64,
+    /// Centre of buoyancy, body z (m).
+    pub cb_z: f64,
+    /// Extra mass at the centre of gravity (kg; positive heavier): a trim error.
+    pub trim_mass: f64,
+    /// Constant trim moment about y (N m; positive nose-up).
+    pub trim_moment: f64,
+}
+
+/// Hydrodynamic derivatives (MODEL.md section 3), primed (non-dimensional) values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hydrodynamics {
+    pub preset: HydroPreset,
+    pub z_qdot: f64,
+    pub z_wdot: f64,
+    pub z_q: f64,
+    pub z_w: f64,
+    pub m_qdot: f64,
+    pub m_wdot: f64,
+    pub m_q: f64,
+    pub m_w: f64,
+    /// Cross-flow drag coefficient of the hull.
+    pub drag_coefficient: f64,
+    /// Surge speed U (m/s), a constant; 0 is hovering with the propeller off.
+    pub surge_speed: f64,
+    /// Gauss-Legendre nodes per hull segment (nose, mid-body, tail) for the drag integrals.
+    pub quadrature_nodes: usize,
+}
+
+/// Ballast tanks and pumps (MODEL.md section 5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vbs {
+    /// Ballast range either side of neutral, per tank (kg): m_i in [-cap, cap].
+    pub tank_capacity: f64,
+    /// Body x of the forward tank's distance L1 (m): the tank sits at x = +L1.
+    pub forward_tank_arm: f64,
+    /// Distance L2 of the aft tank (m): the tank sits at x = -L2.
+    pub aft_tank_arm: f64,
+    /// Maximum pump flow (kg/s).
+    pub max_flow: f64,
+    /// Valve switching time (s), during which the pump gives no flow.
+    pub valve_delay: f64,
+    /// Time for the flow to slew from zero to max_flow (s).
+    pub slew_time: f64,
+    /// Rated gauge pressure of the pump (Pa).
+    pub rated_pressure: f64,
+    /// Knee k of the expelling pressure limit, in [0, 1).
+    pub pressure_knee: f64,
+    /// Electrical power at full flow against no head (W).
+    pub idle_power: f64,
+    /// Hydraulic efficiency eta of the pump, in (0, 1].
+    pub efficiency: f64,
+}
+
+/// One sensor's error model (MODEL.md section 6), in the quantity's SI unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorError {
+    /// White noise, one sigma.
+    pub noise: f64,
+    /// Per-episode bias, one sigma (for ballast: the relative scale error).
+    pub bias: f64,
+    /// Quantisation step; 0 for none.
+    pub quantum: f64,
+}
+
+/// The vehicle's sensors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sensors {
+    /// Master switch: false gives exact readings.
+    pub enabled: bool,
+    pub depth: SensorError,
+    pub heave_velocity: SensorError,
+    pub pitch: SensorError,
+    pub pitch_rate: SensorError,
+    /// `bias` is the relative scale error of the integrated flow sensor.
+    pub ballast: SensorError,
+    /// `noise` is in kg/s.
+    pub pump_flow: SensorError,
+}
+
+/// Density layer rho(z) = rho0 + density_jump tanh((z - center_depth)/thickness).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pycnocline {
+    pub enabled: bool,
+    pub density_jump: f64,
+    pub center_depth: f64,
+    pub thickness: f64,
+}
+
+/// Vertical current (internal wave) w_c = a sin(2 pi t / T + phase), positive down;
+/// a and T drawn per episode from the ranges, the phase uniform in [0, 2 pi).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Current {
+    pub enabled: bool,
+    pub amplitude: [f64; 2],
+    pub period: [f64; 2],
+}
+
+/// Payload release: at a time drawn per episode the mass drops by a drawn amount.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Payload {
+    pub enabled: bool,
+    /// Released mass range (kg).
+    pub mass: [f64; 2],
+    /// Release time range (s from the episode start).
+    pub release_time: [f64; 2],
+}
+
+/// Water and disturbances (MODEL.md section 7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Water {
+    /// Reference density rho0 (kg/m^3); the vehicle is neutral in it.
+    pub density: f64,
+    pub gravity: f64,
+    pub pycnocline: Pycnocline,
+    /// Hull compressibility kappa (1/Pa): V(z) = V0 (1 - kappa p(z)); 0 for a rigid hull.
+    pub hull_compressibility: f64,
+    pub current: Current,
+    pub payload: Payload,
+}
+
+/// Per-episode domain randomisation: each quantity drawn uniformly from its [low, high].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Randomization {
+    pub enabled: bool,
+    /// Factor on the drag coefficient.
+    pub drag_scale: [f64; 2],
+    /// Centre of gravity z (m).
+    pub cg_z: [f64; 2],
+    /// Trim mass offset (kg), added to `mass.trim_mass`.
+    pub trim_mass: [f64; 2],
+    /// Water density (kg/m^3); the vehicle keeps its nominal mass.
+    pub water_density: [f64; 2],
+    /// Factor on every sensor noise and bias.
+    pub noise_scale: [f64; 2],
+}
+
+/// Integration and control timing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Timing {
+    /// Control period (s): one env step.
+    pub control_period: f64,
+    /// RK4 physics step (s); must divide the control period.
+    pub physics_step: f64,
+}
+
+/// Episode definition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Episode {
+    /// Target depth (m) when no range is given.
+    pub target_depth: f64,
+    /// Optional [low, high] target range (m), drawn per episode.
+    pub target_depth_range: Option<[f64; 2]>,
+    /// Truncation time (s).
+    pub max_time: f64,
+    /// Seabed or crush depth (m): the episode terminates there.
+    pub crush_depth: f64,
+}
+
+/// Reward r = -(w_depth |e_z|/depth_scale + w_energy E/energy_scale + w_pitch |theta|/pitch_scale).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reward {
+    pub depth_weight: f64,
+    pub energy_weight: f64,
+    pub pitch_weight: f64,
+    /// Depth error (m) that costs one unit per step.
+    pub depth_scale: f64,
+    /// Pump energy (J) that costs one unit.
+    pub energy_scale: f64,
+    /// Pitch (rad) that costs one unit per step.
+    pub pitch_scale: f64,
+}
+
+/// Observation scaling: each quantity is divided by its scale and clipped to [-1, 1].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Observation {
+    pub mode: ObservationMode,
+    pub depth_error_scale: f64,
+    pub depth_scale: f64,
+    pub heave_velocity_scale: f64,
+    pub pitch_scale: f64,
+    pub pitch_rate_scale: f64,
+}
+
+/// The stand-alone VBS (MODEL.md section 8, Table 2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Buoy {
+    /// Neutral mass (kg).
+    pub mass: f64,
+    /// Heave added mass (kg).
+    pub added_mass: f64,
+    pub drag_coefficient: f64,
+    /// Projected area A_p (m^2).
+    pub projected_area: f64,
+}
+
+/// The whole parameter tree.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub vehicle: Vehicle,
+    pub hull: Hull,
+    pub mass: MassProperties,
+    pub hydrodynamics: Hydrodynamics,
+    pub vbs: Vbs,
+    pub sensors: Sensors,
+    pub water: Water,
+    pub randomization: Randomization,
+    pub timing: Timing,
+    pub episode: Episode,
+    pub reward: Reward,
+    pub observation: Observation,
+    pub buoy: Buoy,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params::auv()
+    }
+}
+
+impl Params {
+    /// MODEL.md's defaults for the AUV with two VBS.
+    pub fn auv() -> Self {
+        let deg = std::f64::consts::PI / 180.0;
+        Params {
+            vehicle: Vehicle::Auv,
+            hull: Hull {
+                length: 3.0,
+                max_diameter: 0.35,
+                nose_length: 0.6,
+                mid_length: 1.6,
+                tail_length: 0.8,
+                nose_exponent: 2.0,
+                tail_exponent: 2.0,
+            },
+            mass: MassProperties {
+                cg_x: 0.0,
+                cg_z: 0.015,
+                cb_x: 0.0,
+                cb_z: 0.0,
+                trim_mass: 0.0,
+                trim_moment: 0.0,
+            },
+            hydrodynamics: Hydrodynamics {
+                preset: HydroPreset::Paper,
+                z_qdot: -0.00253,
+                z_wdot: -0.0934,
+                z_q: -0.0701,
+                z_w: -0.7844,
+                m_qdot: -0.00625,
+                m_wdot: -0.00253,
+                m_q: -0.0153,
+                m_w: 0.0512,
+                drag_coefficient: 0.8,
+                surge_speed: 0.0,
+                quadrature_nodes: 8,
+            },
+            vbs: Vbs {
+                tank_capacity: 2.5,
+                forward_tank_arm: 1.0,
+                aft_tank_arm: 1.0,
+                max_flow: 5.0 / 60.0,
+                valve_delay: 0.5,
+                slew_time: 0.5,
+                rated_pressure: 6.5e5,
+                pressure_knee: 0.9,
+                idle_power: 10.0,
+                efficiency: 0.5,
+            },
+            sensors: Sensors {
+                enabled: true,
+                depth: SensorError {
+                    noise: 0.02,
+                    bias: 0.05,
+                    quantum: 0.01,
+                },
+                heave_velocity: SensorError {
+                    noise: 0.005,
+                    bias: 0.0,
+                    quantum: 0.0,
+                },
+                pitch: SensorError {
+                    noise: 0.2 * deg,
+                    bias: 0.1 * deg,
+                    quantum: 0.0,
+                },
+                pitch_rate: SensorError {
+                    noise: 0.002,
+                    bias: 0.0005,
+                    quantum: 0.0,
+                },
+                ballast: SensorError {
+                    noise: 0.01,
+                    bias: 0.02,
+                    quantum: 0.0,
+                },
+                pump_flow: SensorError {
+                    noise: 0.02 * 5.0 / 60.0,
+                    bias: 0.0,
+                    quantum: 0.0,
+                },
+            },
+            water: Water {
+                density: 1025.0,
+                gravity: 9.81,
+                pycnocline: Pycnocline {
+                    enabled: false,
+                    density_jump: 1.5,
+                    center_depth: 40.0,
+                    thickness: 10.0,
+                },
+                hull_compressibility: 0.0,
+                current: Current {
+                    enabled: false,
+                    amplitude: [0.02, 0.05],
+                    period: [300.0, 900.0],
+                },
+                payload: Payload {
+                    enabled: false,
+                    mass: [0.5, 2.0],
+                    release_time: [200.0, 1000.0],
+                },
+            },
+            randomization: Randomization {
+                enabled: false,
+                drag_scale: [0.8, 1.2],
+                cg_z: [0.010, 0.020],
+                trim_mass: [-0.25, 0.25],
+                water_density: [1020.0, 1030.0],
+                noise_scale: [0.5, 1.5],
+            },
+            timing: Timing {
+                control_period: 1.0,
+                physics_step: 0.1,
+            },
+            episode: Episode {
+                target_depth: 60.0,
+                target_depth_range: None,
+                max_time: 1200.0,
+                crush_depth: 100.0,
+            },
+            reward: Reward {
+                depth_weight: 1.0,
+                energy_weight: 0.1,
+                pitch_weight: 0.1,
+                depth_scale: 10.0,
+                energy_scale: 100.0,
+                pitch_scale: 10.0 * deg,
+            },
+            observation: Observation {
+                mode: ObservationMode::Sensors,
+                depth_error_scale: 100.0,
+                depth_scale: 100.0,
+                heave_velocity_scale: 0.5,
+                pitch_scale: 30.0 * deg,
+                pitch_rate_scale: 0.1,
+            },
+            buoy: Buoy {
+                mass: 26.65,
+                added_mass: 11.72,
+                drag_coefficient: 0.8,
+                projected_area: std::f64::consts::PI * 0.155 * 0.155,
+            },
+        }
+    }
+
+    /// Defaults of the stand-alone VBS: the paper's fresh-water tank test (2.0 m target in a
+    /// 2.5 m tank). Use [`Params::buoy_sea`] for sea water.
+    pub fn buoy() -> Self {
+        let mut p = Params::auv();
+        p.vehicle = Vehicle::Buoy;
+        p.water.density = 1000.0;
+        p.episode.target_depth = 2.0;
+        p.episode.crush_depth = 2.5;
+        p.episode.max_time = 300.0;
+        p.observation.depth_error_scale = 2.5;
+        p.observation.depth_scale = 2.5;
+        p.reward.depth_scale = 0.5;
+        // A tank test has no deep head: the knee never binds, but the model stays the same.
+        p
+    }
+
+    /// The stand-alone VBS at sea (rho = 1025 kg/m^3, 100 m water column, 60 m target).
+    pub fn buoy_sea() -> Self {
+        let mut p = Params::buoy();
+        p.water.density = 1025.0;
+        p.episode.target_depth = 60.0;
+        p.episode.crush_depth = 100.0;
+        p.episode.max_time = 1200.0;
+        p.observation.depth_error_scale = 100.0;
+        p.observation.depth_scale = 100.0;
+        p.reward.depth_scale = 10.0;
+        p
+    }
+
+    /// Defaults of a vehicle.
+    pub fn defaults(vehicle: Vehicle) -> Self {
+        match vehicle {
+            Vehicle::Auv => Params::auv(),
+            Vehicle::Buoy => Params::buoy(),
+        }
+    }
+
+    /// Read a whole or partial parameter file. Fields it leaves out keep the defaults of the
+    /// vehicle it names (or of `base`'s vehicle when it names none, or `base` itself).
+    pub fn from_json_over(base: &Params, json: &str) -> Result<Params> {
+        let value: Value = serde_json::from_str(json).map_err(|e| Error::ParameterFormat {
+            path: format!("line {}, column {}", e.line(), e.column()),
+            message: e.to_string(),
+        })?;
+        Params::from_value_over(base, value)
+    }
+
+    /// Read a whole or partial parameter file over the AUV defaults.
+    pub fn from_json(json: &str) -> Result<Params> {
+        Params::from_json_over(&Params::auv(), json)
+    }
+
+    /// As [`Params::from_json_over`], from a parsed JSON value.
+    pub fn from_value_over(base: &Params, overrides: Value) -> Result<Params> {
+        if !overrides.is_object() {
+            return Err(Error::ParameterFormat {
+                path: ".".into(),
+                message: format!("a parameter file is a JSON object, got {}", kind_of(&overrides)),
+            });
+        }
+        // A file that names another vehicle starts from that vehicle's defaults.
+        let base = match overrides.get("vehicle") {
+            Some(v) => match serde_json::from_value::<Vehicle>(v.clone()) {
+                Ok(vehicle) if vehicle != base.vehicle => Params::defaults(vehicle),
+                Ok(_) => base.clone(),
+                Err(e) => {
+                    return Err(Error::ParameterFormat {
+                        path: "vehicle".into(),
+                        message: e.to_string(),
+                    })
+                }
+            },
+            None => base.clone(),
+        };
+        let mut merged = serde_json::to_value(&base).expect("parameters serialise");
+        merge(&mut merged, overrides);
+        let params: Params = serde_path_to_error::deserialize(merged).map_err(|e| Error::ParameterFormat {
+            path: e.path().to_string(),
+            message: e.inner().to_string(),
+        })?;
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// The whole tree as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("parameters serialise")
+    }
+
+    /// Check every value; the first rule broken comes back as [`Error::InvalidParameter`].
+    pub fn validate(&self) -> Result<()> {
+        let mut v = Validator;
+        let h = &self.hull;
+        v.positive("hull.length", h.length)?;
+        v.positive("hull.max_diameter", h.max_diameter)?;
+        v.positive("hull.nose_length", h.nose_length)?;
+        v.non_negative("hull.mid_length", h.mid_length)?;
+        v.positive("hull.tail_length", h.tail_length)?;
+        v.positive("hull.nose_exponent", h.nose_exponent)?;
+        v.positive("hull.tail_exponent", h.tail_exponent)?;
+        let sum = h.nose_length + h.mid_length + h.tail_length;
+        if (sum - h.length).abs() > 1e-9 * h.length {
+            return Err(Error::param(
+                "hull.length",
+                h.length,
+                format!("must equal nose_length + mid_length + tail_length = {sum}"),
+            ));
+        }
+        if h.max_diameter >= h.length {
+            return Err(Error::param(
+                "hull.max_diameter",
+                h.max_diameter,
+                "must be less than hull.length",
+            ));
+        }
+
+        let m = &self.mass;
+        v.finite("mass.cg_x", m.cg_x)?;
+        v.finite("mass.cg_z", m.cg_z)?;
+        v.finite("mass.cb_x", m.cb_x)?;
+        v.finite("mass.cb_z", m.cb_z)?;
+        v.finite("mass.trim_mass", m.trim_mass)?;
+        v.finite("mass.trim_moment", m.trim_moment)?;
+        v.within("mass.cg_x", m.cg_x, -h.length / 2.0, h.length / 2.0)?;
+        v.within("mass.cg_z", m.cg_z, -h.max_diameter / 2.0, h.max_diameter / 2.0)?;
+        v.within("mass.cb_z", m.cb_z, -h.max_diameter / 2.0, h.max_diameter / 2.0)?;
+
+        let d = &self.hydrodynamics;
+        for (name, x) in [
+            ("hydrodynamics.z_qdot", d.z_qdot),
+            ("hydrodynamics.z_q", d.z_q),
+            ("hydrodynamics.m_wdot", d.m_wdot),
+            ("hydrodynamics.m_w", d.m_w),
+        ] {
+            v.finite(name, x)?;
+        }
+        // Added masses and damping must not feed energy in.
+        v.non_positive("hydrodynamics.z_wdot", d.z_wdot)?;
+        v.non_positive("hydrodynamics.m_qdot", d.m_qdot)?;
+        v.non_positive("hydrodynamics.z_w", d.z_w)?;
+        v.non_positive("hydrodynamics.m_q", d.m_q)?;
+        v.non_negative("hydrodynamics.drag_coefficient", d.drag_coefficient)?;
+        v.within("hydrodynamics.surge_speed", d.surge_speed, 0.0, 5.0)?;
+        if !(2..=64).contains(&d.quadrature_nodes) {
+            return Err(Error::param(
+                "hydrodynamics.quadrature_nodes",
+                d.quadrature_nodes,
+                "must be between 2 and 64",
+            ));
+        }
+
+        let b = &self.vbs;
+        v.positive("vbs.tank_capacity", b.tank_capacity)?;
+        v.within("vbs.forward_tank_arm", b.forward_tank_arm, 0.0, h.length / 2.0)?;
+        v.within("vbs.aft_tank_arm", b.aft_tank_arm, 0.0, h.length / 2.0)?;
+        v.positive("vbs.max_flow", b.max_flow)?;
+        v.non_negative("vbs.valve_delay", b.valve_delay)?;
+        v.positive("vbs.slew_time", b.slew_time)?;
+        v.positive("vbs.rated_pressure", b.rated_pressure)?;
+        v.within_open_high("vbs.pressure_knee", b.pressure_knee, 0.0, 1.0)?;
+        v.non_negative("vbs.idle_power", b.idle_power)?;
+        if !(b.efficiency > 0.0 && b.efficiency <= 1.0) {
+            return Err(Error::param("vbs.efficiency", b.efficiency, "must be in (0, 1]"));
+        }
+
+        let s = &self.sensors;
+        for (name, e) in [
+            ("sensors.depth", &s.depth),
+            ("sensors.heave_velocity", &s.heave_velocity),
+            ("sensors.pitch", &s.pitch),
+            ("sensors.pitch_rate", &s.pitch_rate),
+            ("sensors.ballast", &s.ballast),
+            ("sensors.pump_flow", &s.pump_flow),
+        ] {
+            v.non_negative(&format!("{name}.noise"), e.noise)?;
+            v.non_negative(&format!("{name}.bias"), e.bias)?;
+            v.non_negative(&format!("{name}.quantum"), e.quantum)?;
+        }
+        v.within("sensors.ballast.bias", s.ballast.bias, 0.0, 0.5)?;
+
+        let w = &self.water;
+        v.within("water.density", w.density, 500.0, 2000.0)?;
+        v.within("water.gravity", w.gravity, 0.1, 100.0)?;
+        v.finite("water.pycnocline.density_jump", w.pycnocline.density_jump)?;
+        v.within(
+            "water.pycnocline.density_jump",
+            w.pycnocline.density_jump.abs(),
+            0.0,
+            w.density / 10.0,
+        )?;
+        v.finite("water.pycnocline.center_depth", w.pycnocline.center_depth)?;
+        v.positive("water.pycnocline.thickness", w.pycnocline.thickness)?;
+        v.within("water.hull_compressibility", w.hull_compressibility, 0.0, 1e-7)?;
+        v.range("water.current.amplitude", w.current.amplitude, 0.0, 1.0)?;
+        v.range("water.current.period", w.current.period, 1.0, 1e6)?;
+        if w.current.period[0] <= 0.0 {
+            return Err(Error::param(
+                "water.current.period",
+                w.current.period[0],
+                "must be positive",
+            ));
+        }
+        v.range("water.payload.mass", w.payload.mass, 0.0, 1e3)?;
+        v.range("water.payload.release_time", w.payload.release_time, 0.0, 1e9)?;
+
+        let r = &self.randomization;
+        v.range("randomization.drag_scale", r.drag_scale, 0.0, 10.0)?;
+        v.range(
+            "randomization.cg_z",
+            r.cg_z,
+            -h.max_diameter / 2.0,
+            h.max_diameter / 2.0,
+        )?;
+        v.range("randomization.trim_mass", r.trim_mass, -1e3, 1e3)?;
+        v.range("randomization.water_density", r.water_density, 500.0, 2000.0)?;
+        v.range("randomization.noise_scale", r.noise_scale, 0.0, 100.0)?;
+
+        let t = &self.timing;
+        v.within("timing.physics_step", t.physics_step, 1e-4, 10.0)?;
+        v.within("timing.control_period", t.control_period, 1e-4, 100.0)?;
+        let ratio = t.control_period / t.physics_step;
+        if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+            return Err(Error::param(
+                "timing.physics_step",
+                t.physics_step,
+                format!(
+                    "must divide timing.control_period = {} into a whole number of steps",
+                    t.control_period
+                ),
+            ));
+        }
+        if ratio.round() > 100_000.0 {
+            return Err(Error::param(
+                "timing.physics_step",
+                t.physics_step,
+                "gives over 100000 physics steps per control step",
+            ));
+        }
+
+        let e = &self.episode;
+        v.positive("episode.crush_depth", e.crush_depth)?;
+        v.within("episode.target_depth", e.target_depth, 0.0, e.crush_depth)?;
+        if let Some(range) = e.target_depth_range {
+            v.range("episode.target_depth_range", range, 0.0, e.crush_depth)?;
+        }
+        v.positive("episode.max_time", e.max_time)?;
+        if e.max_time < t.control_period {
+            return Err(Error::param(
+                "episode.max_time",
+                e.max_time,
+                "must be at least timing.control_period",
+            ));
+        }
+
+        let rw = &self.reward;
+        v.non_negative("reward.depth_weight", rw.depth_weight)?;
+        v.non_negative("reward.energy_weight", rw.energy_weight)?;
+        v.non_negative("reward.pitch_weight", rw.pitch_weight)?;
+        v.positive("reward.depth_scale", rw.depth_scale)?;
+        v.positive("reward.energy_scale", rw.energy_scale)?;
+        v.positive("reward.pitch_scale", rw.pitch_scale)?;
+
+        let o = &self.observation;
+        v.positive("observation.depth_error_scale", o.depth_error_scale)?;
+        v.positive("observation.depth_scale", o.depth_scale)?;
+        v.positive("observation.heave_velocity_scale", o.heave_velocity_scale)?;
+        v.positive("observation.pitch_scale", o.pitch_scale)?;
+        v.positive("observation.pitch_rate_scale", o.pitch_rate_scale)?;
+
+        let bu = &self.buoy;
+        v.positive("buoy.mass", bu.mass)?;
+        v.non_negative("buoy.added_mass", bu.added_mass)?;
+        v.non_negative("buoy.drag_coefficient", bu.drag_coefficient)?;
+        v.positive("buoy.projected_area", bu.projected_area)?;
+        Ok(())
+    }
+
+    /// Physics steps per control step.
+    pub fn substeps(&self) -> usize {
+        (self.timing.control_period / self.timing.physics_step).round() as usize
+    }
+
+    /// Number of pumps (and tanks) of the vehicle.
+    pub fn tanks(&self) -> usize {
+        match self.vehicle {
+            Vehicle::Auv => 2,
+            Vehicle::Buoy => 1,
+        }
+    }
+}
+
+fn kind_of(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// Deep merge: objects merge key by key, anything else replaces.
+fn merge(base: &mut Value, overrides: Value) {
+    match (base, overrides) {
+        (Value::Object(b), Value::Object(o)) => {
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) if slot.is_object() && v.is_object() => merge(slot, v),
+                    // Unknown keys are inserted so that deserialisation rejects them by name.
+                    _ => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (slot, v) => *slot = v,
+    }
+}
+
+struct Validator;
+
+impl Validator {
+    fn finite(&mut self, field: &str, x: f64) -> Result<()> {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(Error::param(field, x, "must be a finite number"))
+        }
+    }
+    fn positive(&mut self, field: &str, x: f64) -> Result<()> {
+        self.finite(field, x)?;
+        if x > 0.0 {
+            Ok(())
+        } else {
+            Err(Error::param(field, x, "must be positive"))
+        }
+    }
+    fn non_negative(&mut self, field: &str, x: f64) -> Result<()> {
+        self.finite(field, x)?;
+        if x >= 0.0 {
+            Ok(())
+        } else {
+            Err(Error::param(field, x, "must not be negative"))
+        }
+    }
+    fn non_positive(&mut self, field: &str, x: f64) -> Result<()> {
+        self.finite(field, x)?;
+        if x <= 0.0 {
+            Ok(())
+        } else {
+            Err(Error::param(
+                field,
+                x,
+                "must not be positive (a positive value feeds energy into the motion)",
+            ))
+        }
+    }
+    fn within(&mut self, field: &str, x: f64, lo: f64, hi: f64) -> Result<()> {
+        self.finite(field, x)?;
+        if (lo..=hi).contains(&x) {
+            Ok(())
+        } else {
+            Err(Error::param(field, x, format!("must be in [{lo}, {hi}]")))
+        }
+    }
+    fn within_open_high(&mut self, field: &str, x: f64, lo: f64, hi: f64) -> Result<()> {
+        self.finite(field, x)?;
+        if x >= lo && x < hi {
+            Ok(())
+        } else {
+            Err(Error::param(field, x, format!("must be in [{lo}, {hi})")))
+        }
+    }
+    fn range(&mut self, field: &str, r: [f64; 2], lo: f64, hi: f64) -> Result<()> {
+        self.within(&format!("{field}[0]"), r[0], lo, hi)?;
+        self.within(&format!("{field}[1]"), r[1], lo, hi)?;
+        if r[0] > r[1] {
+            return Err(Error::param(
+                field,
+                format!("[{}, {}]", r[0], r[1]),
+                "must be a range [low, high] with low <= high",
+            ));
+        }
+        Ok(())
+    }
+}

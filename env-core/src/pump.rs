@@ -1,0 +1,234 @@
+//! The diaphragm pump and its solenoid valve (MODEL.md section 5).
+//!
+//! Per physics step the pump state advances through up to three phases (slew to zero, valve
+//! switch, slew to the command) with the time it has, so the valve delay and the slew limit hold
+//! exactly even when they do not align with the step. The resulting flow is held over the step
+//! (a zero-order hold at the physics step), then limited by pressure and by the tank.
+
+use crate::params::Vbs;
+
+/// Valve position: which way a running pump moves water.
+pub const VALVE_NONE: f64 = 0.0;
+pub const VALVE_FLOOD: f64 = 1.0;
+pub const VALVE_EXPEL: f64 = -1.0;
+
+/// Below this the remaining switching time counts as elapsed (absorbs the rounding of
+/// repeated subtraction of the physics step).
+const TIME_EPS: f64 = 1e-9;
+
+/// The state of one pump. `flow` is signed: positive floods (ballast grows), negative expels.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PumpState {
+    pub flow: f64,
+    /// VALVE_NONE, VALVE_FLOOD or VALVE_EXPEL.
+    pub valve: f64,
+    /// Time left in a valve switch (s); the pump gives no flow while positive.
+    pub switch_left: f64,
+    /// Direction the valve is switching to.
+    pub switch_to: f64,
+}
+
+/// Pump constants, derived once from the parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pump {
+    pub max_flow: f64,
+    pub valve_delay: f64,
+    /// Slew rate (kg/s per s).
+    pub slew_rate: f64,
+    pub rated_pressure: f64,
+    pub knee: f64,
+    pub idle_power: f64,
+    pub efficiency: f64,
+    pub capacity: f64,
+}
+
+impl Pump {
+    pub fn new(v: &Vbs) -> Self {
+        Pump {
+            max_flow: v.max_flow,
+            valve_delay: v.valve_delay,
+            slew_rate: v.max_flow / v.slew_time,
+            rated_pressure: v.rated_pressure,
+            knee: v.pressure_knee,
+            idle_power: v.idle_power,
+            efficiency: v.efficiency,
+            capacity: v.tank_capacity,
+        }
+    }
+
+    /// Fraction of max_flow the pump can expel against gauge pressure p (Pa).
+    #[inline]
+    pub fn expel_fraction(&self, pressure: f64) -> f64 {
+        ((self.rated_pressure - pressure) / (self.rated_pressure * (1.0 - self.knee))).clamp(0.0, 1.0)
+    }
+
+    /// Advance the pump by dt under command c in [-1, 1] (already clipped and finite), with
+    /// the tank at `ballast` (kg from neutral) and the gauge pressure `pressure` (Pa).
+    /// Returns the flow (kg/s) to hold over the step; the tank stays in [-cap, cap].
+    #[inline]
+    pub fn advance(&self, st: &mut PumpState, command: f64, ballast: f64, pressure: f64, dt: f64) -> f64 {
+        let target = command * self.max_flow;
+        let want = if target > 0.0 {
+            VALVE_FLOOD
+        } else if target < 0.0 {
+            VALVE_EXPEL
+        } else {
+            VALVE_NONE
+        };
+        let mut time = dt;
+        // At most: finish a switch, slew the other way to zero, switch, slew up.
+        for _ in 0..4 {
+            if time <= 0.0 {
+                break;
+            }
+            if st.switch_left > 0.0 {
+                let used = time.min(st.switch_left);
+                st.switch_left -= used;
+                time -= used;
+                if st.switch_left <= TIME_EPS {
+                    st.switch_left = 0.0;
+                    st.valve = st.switch_to;
+                    // A switch that ends within rounding of the step end leaves no time.
+                    if time <= TIME_EPS {
+                        time = 0.0;
+                    }
+                    continue;
+                }
+                break;
+            }
+            if want != VALVE_NONE && want != st.valve {
+                if st.flow == 0.0 {
+                    if self.valve_delay <= 0.0 {
+                        st.valve = want;
+                    } else {
+                        st.switch_left = self.valve_delay;
+                        st.switch_to = want;
+                    }
+                    continue;
+                }
+                let to_zero = st.flow.abs() / self.slew_rate;
+                if to_zero <= time {
+                    st.flow = 0.0;
+                    time -= to_zero;
+                    continue;
+                }
+                st.flow -= st.flow.signum() * self.slew_rate * time;
+                break;
+            }
+            let max_change = self.slew_rate * time;
+            st.flow = target.clamp(st.flow - max_change, st.flow + max_change);
+            break;
+        }
+        // A positive-displacement pump stalls against the head: cap the expelling flow.
+        if st.flow < 0.0 {
+            st.flow = st.flow.max(-self.max_flow * self.expel_fraction(pressure));
+        }
+        // Flow stops at full and at empty.
+        let hi = (self.capacity - ballast) / dt;
+        let lo = (-self.capacity - ballast) / dt;
+        st.flow = st.flow.clamp(lo.min(0.0), hi.max(0.0));
+        st.flow
+    }
+
+    /// Electrical power (W) of a pump delivering `flow` at gauge pressure `pressure` in water of
+    /// density `density`: P = P0 |Q|/Qmax + p_head |Q| / (rho eta), p_head = p when expelling.
+    #[inline]
+    pub fn power(&self, flow: f64, pressure: f64, density: f64) -> f64 {
+        let q = flow.abs();
+        let head = if flow < 0.0 { pressure } else { 0.0 };
+        self.idle_power * q / self.max_flow + head * q / (density * self.efficiency)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    fn pump() -> Pump {
+        Pump::new(&Params::auv().vbs)
+    }
+
+    #[test]
+    fn first_command_waits_for_the_valve_then_slews() {
+        let p = pump();
+        let mut st = PumpState::default();
+        let dt = 0.1;
+        let mut flows = vec![];
+        for _ in 0..10 {
+            flows.push(p.advance(&mut st, 1.0, 0.0, 0.0, dt));
+        }
+        // 0.5 s of valve switching: five steps with no flow.
+        assert!(flows[..5].iter().all(|&f| f == 0.0), "{flows:?}");
+        // Then Q_max per 0.5 s: 0.2 Q_max per 0.1 s.
+        for (k, f) in flows[5..].iter().enumerate() {
+            let expect = (0.2 * (k as f64 + 1.0)).min(1.0) * p.max_flow;
+            assert!((f - expect).abs() < 1e-12, "step {k}: {f} vs {expect}");
+        }
+    }
+
+    #[test]
+    fn reversal_slews_down_switches_and_slews_up() {
+        let p = pump();
+        let mut st = PumpState {
+            flow: p.max_flow,
+            valve: VALVE_FLOOD,
+            switch_left: 0.0,
+            switch_to: 0.0,
+        };
+        let dt = 0.1;
+        let flows: Vec<f64> = (0..15).map(|_| p.advance(&mut st, -1.0, 0.0, 0.0, dt)).collect();
+        // 0.5 s down to zero (reaching it at the fifth step), 0.5 s valve, then up the other way.
+        let expect_down = [0.8, 0.6, 0.4, 0.2, 0.0];
+        for k in 0..5 {
+            assert!((flows[k] - expect_down[k] * p.max_flow).abs() < 1e-12, "{flows:?}");
+        }
+        assert!(flows[5..10].iter().all(|&f| f == 0.0), "{flows:?}");
+        assert!((flows[10] + 0.2 * p.max_flow).abs() < 1e-12, "{flows:?}");
+        assert!((flows[14] + p.max_flow).abs() < 1e-12, "{flows:?}");
+    }
+
+    #[test]
+    fn expelling_stops_below_rated_depth() {
+        let p = pump();
+        let rho_g = 1025.0 * 9.81;
+        assert_eq!(p.expel_fraction(rho_g * 50.0), 1.0);
+        assert_eq!(p.expel_fraction(6.5e5), 0.0);
+        assert_eq!(p.expel_fraction(rho_g * 70.0), 0.0);
+        let mid = p.expel_fraction(0.95 * 6.5e5);
+        assert!((mid - 0.5).abs() < 1e-12);
+        let mut st = PumpState {
+            flow: -p.max_flow,
+            valve: VALVE_EXPEL,
+            switch_left: 0.0,
+            switch_to: 0.0,
+        };
+        let f = p.advance(&mut st, -1.0, 0.0, rho_g * 66.0, 0.1);
+        assert_eq!(f, 0.0);
+    }
+
+    #[test]
+    fn tank_limits_stop_the_flow() {
+        let p = pump();
+        let mut st = PumpState {
+            flow: p.max_flow,
+            valve: VALVE_FLOOD,
+            switch_left: 0.0,
+            switch_to: 0.0,
+        };
+        let f = p.advance(&mut st, 1.0, p.capacity - 0.001, 0.0, 0.1);
+        assert!((f - 0.01).abs() < 1e-12);
+        let f = p.advance(&mut st, 1.0, p.capacity, 0.0, 0.1);
+        assert_eq!(f, 0.0);
+    }
+
+    #[test]
+    fn power_matches_the_formula() {
+        let p = pump();
+        let q = p.max_flow;
+        assert!((p.power(q, 5e5, 1025.0) - 10.0).abs() < 1e-12, "flooding pays no head");
+        let expect = 10.0 + 5e5 * q / (1025.0 * 0.5);
+        assert!((p.power(-q, 5e5, 1025.0) - expect).abs() < 1e-9);
+        assert_eq!(p.power(0.0, 5e5, 1025.0), 0.0);
+    }
+}
