@@ -1,6 +1,6 @@
 //! The AUV with two VBS in the vertical plane (MODEL.md sections 2-4, paper eqs. 13-19).
 
-use crate::hull::{drag_stations, HullGeometry};
+use crate::hull::{DragTable, HullGeometry};
 use crate::model::{Conditions, Dynamics, State, WaterColumn, M1, M2, Q, THETA, W, Z};
 use crate::params::{HydroPreset, Params};
 
@@ -72,9 +72,8 @@ pub struct Auv {
     pub aft_arm: f64,
     /// Inverse of the 2x2 rigid-body plus added mass matrix.
     pub mass_matrix_inverse: [[f64; 2]; 2],
-    /// Drag stations: body x and quadrature weight times diameter.
-    pub station_x: Vec<f64>,
-    pub station_wb: Vec<f64>,
+    /// Cumulative diameter moments for the cross-flow drag integrals.
+    pub drag: DragTable,
 }
 
 impl Auv {
@@ -91,7 +90,7 @@ impl Auv {
         let m22 = pitch_inertia - derivatives.m_qdot;
         let det = m11 * m22 - m12 * m21;
         let mass_matrix_inverse = [[m22 / det, -m12 / det], [-m21 / det, m11 / det]];
-        let (station_x, station_wb) = drag_stations(&p.hull, geometry.cb_from_nose, p.hydrodynamics.quadrature_nodes);
+        let drag = DragTable::new(&p.hull, geometry.cb_from_nose, p.hydrodynamics.drag_table_intervals);
         Auv {
             geometry,
             water: WaterColumn::new(p),
@@ -106,24 +105,15 @@ impl Auv {
             forward_arm: p.vbs.forward_tank_arm,
             aft_arm: p.vbs.aft_tank_arm,
             mass_matrix_inverse,
-            station_x,
-            station_wb,
+            drag,
         }
     }
 
-    /// Cross-flow drag (Z, M) for relative heave velocity w_r and pitch rate q, per unit
-    /// (1/2 rho C_D): returns (sum wb w_l|w_l|, sum wb w_l|w_l| x).
+    /// Cross-flow drag sums for relative heave velocity w_r and pitch rate q, per unit
+    /// (1/2 rho C_D): (integral of b w_l|w_l| dx, integral of b w_l|w_l| x dx).
     #[inline]
     pub fn drag_sums(&self, w_r: f64, q: f64) -> (f64, f64) {
-        let mut force = 0.0;
-        let mut moment = 0.0;
-        for (x, wb) in self.station_x.iter().zip(&self.station_wb) {
-            let wl = w_r - x * q;
-            let f = wb * wl * wl.abs();
-            force += f;
-            moment += f * x;
-        }
-        (force, moment)
+        self.drag.integrals(w_r, q)
     }
 
     /// External force Z and moment M (without the inertial terms).

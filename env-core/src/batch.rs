@@ -442,6 +442,15 @@ impl BatchEnv {
     /// in [-1, 1]; values outside are clipped, NaN or infinite ones are refused before anything
     /// changes). Fills `out`; allocates nothing.
     pub fn step(&mut self, actions: &[f64], out: StepBuffers<'_>) -> Result<()> {
+        self.step_where(actions, None, out)
+    }
+
+    /// As [`BatchEnv::step`], but with `active = Some(mask)` only the environments where
+    /// `mask[i]` is true advance: the others keep their state and random stream, and their rows
+    /// of `out` are left untouched (their actions are still checked). This is what a vector env
+    /// needs for Gymnasium's next-step autoreset, where a finished environment is reset instead
+    /// of stepped.
+    pub fn step_where(&mut self, actions: &[f64], active: Option<&[bool]>, out: StepBuffers<'_>) -> Result<()> {
         let n = self.num_envs;
         let tanks = self.tanks();
         let dim = self.obs_dim();
@@ -459,6 +468,15 @@ impl BatchEnv {
                 value: actions[k],
             });
         }
+        if let Some(mask) = active {
+            if mask.len() != n {
+                return Err(Error::Shape {
+                    name: "active".into(),
+                    expected: n.to_string(),
+                    got: mask.len().to_string(),
+                });
+            }
+        }
         out.check(n, dim, tanks)?;
         match &self.plant {
             Plant::Auv(d) => {
@@ -475,6 +493,7 @@ impl BatchEnv {
                     &mut self.data,
                     &mut self.rngs,
                     actions,
+                    active,
                     out,
                     n,
                     dim,
@@ -495,6 +514,7 @@ impl BatchEnv {
                     &mut self.data,
                     &mut self.rngs,
                     actions,
+                    active,
                     out,
                     n,
                     dim,
@@ -639,14 +659,17 @@ fn run<D: Dynamics>(
     data: &mut [f64],
     rngs: &mut [Stream],
     actions: &[f64],
+    active: Option<&[bool]>,
     out: StepBuffers<'_>,
     n: usize,
     dim: usize,
     tanks: usize,
 ) {
     match pool {
-        Some(pool) if blocks_for(n) > 1 => pool.install(|| split(k, threads, data, rngs, actions, out, n, dim, tanks)),
-        _ => step_range(k, data, rngs, actions, out, n, dim, tanks),
+        Some(pool) if blocks_for(n) > 1 => {
+            pool.install(|| split(k, threads, data, rngs, actions, active, out, n, dim, tanks))
+        }
+        _ => step_range(k, data, rngs, actions, active, out, n, dim, tanks),
     }
 }
 
@@ -657,6 +680,7 @@ fn split<D: Dynamics>(
     data: &mut [f64],
     rngs: &mut [Stream],
     actions: &[f64],
+    active: Option<&[bool]>,
     out: StepBuffers<'_>,
     n: usize,
     dim: usize,
@@ -664,7 +688,7 @@ fn split<D: Dynamics>(
 ) {
     let blocks = blocks_for(n);
     if parts <= 1 || blocks <= 1 {
-        return step_range(k, data, rngs, actions, out, n, dim, tanks);
+        return step_range(k, data, rngs, actions, active, out, n, dim, tanks);
     }
     let left_parts = parts / 2;
     let left_blocks = (blocks * left_parts / parts).max(1);
@@ -673,9 +697,16 @@ fn split<D: Dynamics>(
     let (r0, r1) = rngs.split_at_mut(left_envs);
     let (a0, a1) = actions.split_at(left_envs * tanks);
     let (o0, o1) = out.split_at(left_envs, dim, tanks);
+    let (m0, m1) = match active {
+        Some(m) => {
+            let (m0, m1) = m.split_at(left_envs);
+            (Some(m0), Some(m1))
+        }
+        None => (None, None),
+    };
     rayon::join(
-        || split(k, left_parts, d0, r0, a0, o0, left_envs, dim, tanks),
-        || split(k, parts - left_parts, d1, r1, a1, o1, n - left_envs, dim, tanks),
+        || split(k, left_parts, d0, r0, a0, m0, o0, left_envs, dim, tanks),
+        || split(k, parts - left_parts, d1, r1, a1, m1, o1, n - left_envs, dim, tanks),
     );
 }
 
@@ -686,6 +717,7 @@ fn step_range<D: Dynamics>(
     data: &mut [f64],
     rngs: &mut [Stream],
     actions: &[f64],
+    active: Option<&[bool]>,
     out: StepBuffers<'_>,
     n: usize,
     dim: usize,
@@ -696,6 +728,9 @@ fn step_range<D: Dynamics>(
             let i = b * BLOCK + l;
             if i >= n {
                 return;
+            }
+            if active.is_some_and(|m| !m[i]) {
+                continue;
             }
             let mut lane = Lane::load(block, l);
             let mut cmd = [0.0; 2];

@@ -4,7 +4,7 @@ use crate::params::Hull;
 use crate::quadrature::gauss_legendre;
 
 /// Nodes per segment for the one-off geometric integrals (volume, centroid, inertia); the drag
-/// integrals, evaluated every RK4 stage, use `hydrodynamics.quadrature_nodes`.
+/// integrals use the tabulated moments of [`DragTable`].
 const GEOMETRY_NODES: usize = 48;
 
 /// Radius r(s) at distance s from the nose tip (eqs. 9-11 as printed).
@@ -101,13 +101,121 @@ impl HullGeometry {
     }
 }
 
-/// Drag stations: body x of each node and the weight times local diameter b(x), so that
-/// integral b(x) f(x) dx ~ sum wb_k f(x_k).
-pub fn drag_stations(h: &Hull, cb_from_nose: f64, nodes_per_segment: usize) -> (Vec<f64>, Vec<f64>) {
-    let (s, w) = hull_rule(h, nodes_per_segment);
-    let x = s.iter().map(|&sk| cb_from_nose - sk).collect();
-    let wb = s.iter().zip(&w).map(|(&sk, &wk)| wk * 2.0 * radius(h, sk)).collect();
-    (x, wb)
+/// Cumulative moments of the local diameter, F_k(x) = integral of b(xi) xi^k from the tail end
+/// to x (k = 0..3), tabulated on a uniform grid and read back by cubic Hermite interpolation
+/// (the integrand b x^k is the exact derivative at each node).
+///
+/// With them the cross-flow drag integrals are exact up to the table's interpolation error,
+/// kink included: w_l = w_r - x q is linear in x, so on either side of its zero
+/// x* = w_r / q the integrand b w_l |w_l| x^m is +-b (w_r - x q)^2 x^m, a combination of
+/// the moments. A fixed quadrature over the kink converges only as n^-2.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DragTable {
+    x_min: f64,
+    x_max: f64,
+    step: f64,
+    inv_step: f64,
+    /// Per node: [F_0, F_1, F_2, F_3, f_0, f_1, f_2, f_3] with f_k = b(x) x^k.
+    nodes: Vec<[f64; 8]>,
+    total: [f64; 4],
+}
+
+impl DragTable {
+    pub fn new(h: &Hull, cb_from_nose: f64, intervals: usize) -> Self {
+        let x_min = cb_from_nose - h.length;
+        let x_max = cb_from_nose;
+        let step = (x_max - x_min) / intervals as f64;
+        let b_at = |x: f64| 2.0 * radius(h, cb_from_nose - x);
+        let (gx, gw) = gauss_legendre(8);
+        let mut nodes = Vec::with_capacity(intervals + 1);
+        let mut acc = [0.0f64; 4];
+        for j in 0..=intervals {
+            let x = if j == intervals { x_max } else { x_min + j as f64 * step };
+            if j > 0 {
+                let a = x_min + (j - 1) as f64 * step;
+                let bnd = x;
+                for (xi, wi) in gx.iter().zip(&gw) {
+                    let xx = 0.5 * (a + bnd) + 0.5 * (bnd - a) * xi;
+                    let f = 0.5 * (bnd - a) * wi * b_at(xx);
+                    acc[0] += f;
+                    acc[1] += f * xx;
+                    acc[2] += f * xx * xx;
+                    acc[3] += f * xx * xx * xx;
+                }
+            }
+            let b = b_at(x);
+            nodes.push([acc[0], acc[1], acc[2], acc[3], b, b * x, b * x * x, b * x * x * x]);
+        }
+        DragTable {
+            x_min,
+            x_max,
+            step,
+            inv_step: 1.0 / step,
+            nodes,
+            total: acc,
+        }
+    }
+
+    /// Integral of b over the whole hull (m^2): the projected side area.
+    pub fn projected_area(&self) -> f64 {
+        self.total[0]
+    }
+
+    /// F_k(x) for k = 0..3, x clamped to the hull.
+    #[inline]
+    fn cumulative(&self, x: f64) -> [f64; 4] {
+        if x <= self.x_min {
+            return [0.0; 4];
+        }
+        if x >= self.x_max {
+            return self.total;
+        }
+        let u = (x - self.x_min) * self.inv_step;
+        let j = (u as usize).min(self.nodes.len() - 2);
+        let t = u - j as f64;
+        let (n0, n1) = (&self.nodes[j], &self.nodes[j + 1]);
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = (t3 - 2.0 * t2 + t) * self.step;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = (t3 - t2) * self.step;
+        let mut out = [0.0; 4];
+        for k in 0..4 {
+            out[k] = h00 * n0[k] + h10 * n0[4 + k] + h01 * n1[k] + h11 * n1[4 + k];
+        }
+        out
+    }
+
+    /// (integral of b w_l |w_l| dx, integral of b w_l |w_l| x dx) with w_l = w_r - x q.
+    #[inline]
+    pub fn integrals(&self, w_r: f64, q: f64) -> (f64, f64) {
+        let quad = |m: &[f64; 4], sign: f64| {
+            let a = w_r * w_r;
+            let b = -2.0 * w_r * q;
+            let c = q * q;
+            (
+                sign * (a * m[0] + b * m[1] + c * m[2]),
+                sign * (a * m[1] + b * m[2] + c * m[3]),
+            )
+        };
+        if q == 0.0 {
+            let s = w_r * w_r.abs();
+            return (s * self.total[0], s * self.total[1]);
+        }
+        // w_l = q (x* - x): sign(q) below x*, -sign(q) above.
+        let lower = self.cumulative(w_r / q);
+        let upper = [
+            self.total[0] - lower[0],
+            self.total[1] - lower[1],
+            self.total[2] - lower[2],
+            self.total[3] - lower[3],
+        ];
+        let sq = q.signum();
+        let (f0, m0) = quad(&lower, sq);
+        let (f1, m1) = quad(&upper, -sq);
+        (f0 + f1, m0 + m1)
+    }
 }
 
 #[cfg(test)]

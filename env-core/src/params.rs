@@ -86,8 +86,9 @@ pub struct Hydrodynamics {
     pub drag_coefficient: f64,
     /// Surge speed U (m/s), a constant; 0 is hovering with the propeller off.
     pub surge_speed: f64,
-    /// Gauss-Legendre nodes per hull segment (nose, mid-body, tail) for the drag integrals.
-    pub quadrature_nodes: usize,
+    /// Intervals of the tabulated diameter moments behind the drag integrals (see
+    /// `hull::DragTable`); doubling it changes the drag by far less than 1e-4.
+    pub drag_table_intervals: usize,
 }
 
 /// Ballast tanks and pumps (MODEL.md section 5).
@@ -330,7 +331,7 @@ impl Params {
                 m_w: 0.0512,
                 drag_coefficient: 0.8,
                 surge_speed: 0.0,
-                quadrature_nodes: 8,
+                drag_table_intervals: 512,
             },
             vbs: Vbs {
                 tank_capacity: 2.5,
@@ -584,11 +585,11 @@ impl Params {
         v.non_positive("hydrodynamics.m_q", d.m_q)?;
         v.non_negative("hydrodynamics.drag_coefficient", d.drag_coefficient)?;
         v.within("hydrodynamics.surge_speed", d.surge_speed, 0.0, 5.0)?;
-        if !(2..=64).contains(&d.quadrature_nodes) {
+        if !(16..=65536).contains(&d.drag_table_intervals) {
             return Err(Error::param(
-                "hydrodynamics.quadrature_nodes",
-                d.quadrature_nodes,
-                "must be between 2 and 64",
+                "hydrodynamics.drag_table_intervals",
+                d.drag_table_intervals,
+                "must be between 16 and 65536",
             ));
         }
 

@@ -64,7 +64,9 @@ impl Pump {
 
     /// Advance the pump by dt under command c in [-1, 1] (already clipped and finite), with
     /// the tank at `ballast` (kg from neutral) and the gauge pressure `pressure` (Pa).
-    /// Returns the flow (kg/s) to hold over the step; the tank stays in [-cap, cap].
+    /// Returns the mean flow over the step (kg/s), the exact integral of the piecewise-linear
+    /// flow profile divided by dt, so the ballast at the end of each physics step does not
+    /// depend on the step length. The tank stays in [-cap, cap].
     #[inline]
     pub fn advance(&self, st: &mut PumpState, command: f64, ballast: f64, pressure: f64, dt: f64) -> f64 {
         let target = command * self.max_flow;
@@ -76,6 +78,8 @@ impl Pump {
             VALVE_NONE
         };
         let mut time = dt;
+        // Integral of the flow over the step (kg).
+        let mut moved = 0.0;
         // At most: finish a switch, slew the other way to zero, switch, slew up.
         for _ in 0..4 {
             if time <= 0.0 {
@@ -108,26 +112,39 @@ impl Pump {
                 }
                 let to_zero = st.flow.abs() / self.slew_rate;
                 if to_zero <= time {
+                    moved += 0.5 * st.flow * to_zero;
                     st.flow = 0.0;
                     time -= to_zero;
                     continue;
                 }
-                st.flow -= st.flow.signum() * self.slew_rate * time;
+                let next = st.flow - st.flow.signum() * self.slew_rate * time;
+                moved += 0.5 * (st.flow + next) * time;
+                st.flow = next;
                 break;
             }
-            let max_change = self.slew_rate * time;
-            st.flow = target.clamp(st.flow - max_change, st.flow + max_change);
+            let ramp = (target - st.flow).abs() / self.slew_rate;
+            if ramp <= time {
+                moved += 0.5 * (st.flow + target) * ramp + target * (time - ramp);
+                st.flow = target;
+            } else {
+                let next = st.flow + (target - st.flow).signum() * self.slew_rate * time;
+                moved += 0.5 * (st.flow + next) * time;
+                st.flow = next;
+            }
             break;
         }
+        let mut mean = moved / dt;
         // A positive-displacement pump stalls against the head: cap the expelling flow.
-        if st.flow < 0.0 {
-            st.flow = st.flow.max(-self.max_flow * self.expel_fraction(pressure));
-        }
+        let expel_limit = -self.max_flow * self.expel_fraction(pressure);
+        st.flow = st.flow.max(expel_limit);
+        mean = mean.max(expel_limit);
         // Flow stops at full and at empty.
-        let hi = (self.capacity - ballast) / dt;
-        let lo = (-self.capacity - ballast) / dt;
-        st.flow = st.flow.clamp(lo.min(0.0), hi.max(0.0));
-        st.flow
+        let hi = ((self.capacity - ballast) / dt).max(0.0);
+        let lo = ((-self.capacity - ballast) / dt).min(0.0);
+        if mean >= hi || mean <= lo {
+            st.flow = 0.0;
+        }
+        mean.clamp(lo, hi)
     }
 
     /// Electrical power (W) of a pump delivering `flow` at gauge pressure `pressure` in water of
@@ -160,11 +177,12 @@ mod tests {
         }
         // 0.5 s of valve switching: five steps with no flow.
         assert!(flows[..5].iter().all(|&f| f == 0.0), "{flows:?}");
-        // Then Q_max per 0.5 s: 0.2 Q_max per 0.1 s.
+        // Then Q_max per 0.5 s: the mean flow of each 0.1 s step is 0.1, 0.3, ... Q_max.
         for (k, f) in flows[5..].iter().enumerate() {
-            let expect = (0.2 * (k as f64 + 1.0)).min(1.0) * p.max_flow;
+            let expect = (0.2 * k as f64 + 0.1).min(1.0) * p.max_flow;
             assert!((f - expect).abs() < 1e-12, "step {k}: {f} vs {expect}");
         }
+        assert!((st.flow - p.max_flow).abs() < 1e-12);
     }
 
     #[test]
@@ -179,13 +197,14 @@ mod tests {
         let dt = 0.1;
         let flows: Vec<f64> = (0..15).map(|_| p.advance(&mut st, -1.0, 0.0, 0.0, dt)).collect();
         // 0.5 s down to zero (reaching it at the fifth step), 0.5 s valve, then up the other way.
-        let expect_down = [0.8, 0.6, 0.4, 0.2, 0.0];
+        let expect_down = [0.9, 0.7, 0.5, 0.3, 0.1];
         for k in 0..5 {
             assert!((flows[k] - expect_down[k] * p.max_flow).abs() < 1e-12, "{flows:?}");
         }
-        assert!(flows[5..10].iter().all(|&f| f == 0.0), "{flows:?}");
-        assert!((flows[10] + 0.2 * p.max_flow).abs() < 1e-12, "{flows:?}");
-        assert!((flows[14] + p.max_flow).abs() < 1e-12, "{flows:?}");
+        assert!(flows[5..10].iter().all(|&f| f.abs() < 1e-15), "{flows:?}");
+        assert!((flows[10] + 0.1 * p.max_flow).abs() < 1e-12, "{flows:?}");
+        assert!((flows[14] + 0.9 * p.max_flow).abs() < 1e-12, "{flows:?}");
+        assert!((st.flow + p.max_flow).abs() < 1e-12);
     }
 
     #[test]
@@ -218,6 +237,7 @@ mod tests {
         };
         let f = p.advance(&mut st, 1.0, p.capacity - 0.001, 0.0, 0.1);
         assert!((f - 0.01).abs() < 1e-12);
+        assert_eq!(st.flow, 0.0, "a full tank stops the pump");
         let f = p.advance(&mut st, 1.0, p.capacity, 0.0, 0.1);
         assert_eq!(f, 0.0);
     }
