@@ -169,7 +169,7 @@ impl StepOutput {
 /// The plant behind a batch.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Plant {
-    Auv(Auv),
+    Auv(Box<Auv>),
     Buoy(Buoy),
 }
 
@@ -242,7 +242,7 @@ impl BatchEnv {
             });
         }
         let plant = match params.vehicle {
-            Vehicle::Auv => Plant::Auv(Auv::new(&params)),
+            Vehicle::Auv => Plant::Auv(Box::new(Auv::new(&params))),
             Vehicle::Buoy => Plant::Buoy(Buoy::new(&params)),
         };
         let blocks = blocks_for(num_envs);
@@ -481,7 +481,7 @@ impl BatchEnv {
         match &self.plant {
             Plant::Auv(d) => {
                 let k = Kernel {
-                    dynamics: d,
+                    dynamics: d.as_ref(),
                     params: &self.params,
                     pump: &self.pump,
                     substeps: self.params.substeps(),
@@ -825,7 +825,9 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, rng: &mut Stream, 
         } else {
             0.0
         };
-        let pressure = water.pressure(lane.water_density, s[Z]);
+        // The pump sees the pressure at mid-step, so its pressure limit (which varies over a few
+        // metres) is second-order accurate in the physics step, like the rest.
+        let pressure = water.pressure(lane.water_density, s[Z] + 0.5 * dt * s[W]);
         let mut flow = [0.0; 2];
         for tank in 0..D::TANKS {
             flow[tank] = k.pump.advance(&mut pumps[tank], cmd[tank], s[M1 + tank], pressure, dt);

@@ -49,6 +49,9 @@ pub fn normal_pair(rng: &mut Stream) -> (f64, f64) {
 mod tests {
     use super::*;
 
+    /// ChaCha8 keyed by SplitMix64(0): recorded once; a change here changes every trajectory.
+    const PINNED: [u64; 3] = [13804888775535289832, 4211859015901796865, 4415496932110364166];
+
     #[test]
     fn known_first_outputs_pin_the_algorithm() {
         // If these change, every seeded trajectory changes: the generator is part of the API.
@@ -59,6 +62,7 @@ mod tests {
         assert_eq!(first, again);
         let mut c = stream(1);
         assert_ne!(first[0], c.next_u64());
+        assert_eq!(first, PINNED);
     }
 
     #[test]

@@ -1,0 +1,145 @@
+//! Same seed, same numbers: whatever the thread count, the batch size or the reset pattern.
+
+use env_core::{BatchEnv, Params, StepOutput};
+
+/// Sensors, randomisation, current and payload on, targets drawn: every random draw matters.
+fn noisy_params() -> Params {
+    let mut p = Params::auv();
+    p.randomization.enabled = true;
+    p.water.current.enabled = true;
+    p.water.payload.enabled = true;
+    p.water.payload.release_time = [5.0, 40.0];
+    p.episode.target_depth_range = Some([10.0, 60.0]);
+    p
+}
+
+fn actions(n: usize, k: usize) -> Vec<f64> {
+    (0..2 * n)
+        .map(|j| (((j * 7 + k * 13) % 17) as f64 / 8.0 - 1.0) * 1.1)
+        .collect()
+}
+
+/// Steps and returns every output, flattened to bits.
+fn trajectory(n: usize, threads: usize, seeds: &[u64], steps: usize) -> Vec<u64> {
+    let mut env = BatchEnv::new(noisy_params(), n, 0).unwrap();
+    env.set_threads(threads).unwrap();
+    let mut obs = vec![0.0; n * env.obs_dim()];
+    env.reset(
+        &vec![true; n],
+        &seeds.iter().map(|&s| Some(s)).collect::<Vec<_>>(),
+        &mut obs,
+    )
+    .unwrap();
+    let mut out = StepOutput::new(&env);
+    let mut bits: Vec<u64> = obs.iter().map(|x| x.to_bits() as u64).collect();
+    for k in 0..steps {
+        env.step(&actions(n, k), out.buffers()).unwrap();
+        bits.extend(out.obs.iter().map(|x| x.to_bits() as u64));
+        bits.extend(
+            out.reward
+                .iter()
+                .chain(&out.depth)
+                .chain(&out.ballast)
+                .chain(&out.step_energy)
+                .map(|x| x.to_bits()),
+        );
+        // Reset a rotating subset mid-run, continuing their streams.
+        if k % 7 == 3 {
+            let mask: Vec<bool> = (0..n).map(|i| (i + k) % 3 == 0).collect();
+            env.reset(&mask, &vec![None; n], &mut obs).unwrap();
+            bits.extend(obs.iter().map(|x| x.to_bits() as u64));
+        }
+    }
+    bits
+}
+
+#[test]
+fn the_same_seed_gives_identical_results() {
+    let seeds: Vec<u64> = (100..137).collect();
+    assert_eq!(trajectory(37, 1, &seeds, 30), trajectory(37, 1, &seeds, 30));
+    let other: Vec<u64> = (200..237).collect();
+    assert_ne!(trajectory(37, 1, &seeds, 30), trajectory(37, 1, &other, 30));
+}
+
+#[test]
+fn one_and_two_threads_are_bit_identical() {
+    let seeds: Vec<u64> = (0..100).map(|i| 5 * i + 1).collect();
+    assert_eq!(trajectory(100, 1, &seeds, 25), trajectory(100, 2, &seeds, 25));
+    assert_eq!(trajectory(100, 1, &seeds, 25), trajectory(100, 3, &seeds, 25));
+}
+
+#[test]
+fn a_batch_of_n_equals_n_batches_of_one() {
+    let n = 19;
+    let seeds: Vec<u64> = (0..n as u64).map(|i| 1000 + 3 * i).collect();
+    let mut batch = BatchEnv::new(noisy_params(), n, 0).unwrap();
+    let mut obs = vec![0.0; n * batch.obs_dim()];
+    batch
+        .reset(
+            &vec![true; n],
+            &seeds.iter().map(|&s| Some(s)).collect::<Vec<_>>(),
+            &mut obs,
+        )
+        .unwrap();
+    let mut singles: Vec<(BatchEnv, StepOutput)> = seeds
+        .iter()
+        .map(|&s| {
+            let mut e = BatchEnv::new(noisy_params(), 1, 0).unwrap();
+            let mut o = vec![0.0; e.obs_dim()];
+            e.reset(&[true], &[Some(s)], &mut o).unwrap();
+            let out = StepOutput::new(&e);
+            (e, out)
+        })
+        .collect();
+    let mut out = StepOutput::new(&batch);
+    for k in 0..40 {
+        let a = actions(n, k);
+        batch.step(&a, out.buffers()).unwrap();
+        for (i, (e, o)) in singles.iter_mut().enumerate() {
+            e.step(&a[2 * i..2 * i + 2], o.buffers()).unwrap();
+            assert_eq!(o.obs[..], out.obs[9 * i..9 * i + 9], "env {i} step {k}");
+            assert_eq!(o.reward[0].to_bits(), out.reward[i].to_bits());
+            assert_eq!(o.depth[0].to_bits(), out.depth[i].to_bits());
+        }
+    }
+}
+
+#[test]
+fn env_i_of_a_batch_built_with_seed_s_uses_the_stream_of_seed_s_plus_i() {
+    let batch = BatchEnv::new(noisy_params(), 4, 50).unwrap();
+    for i in 0..4 {
+        let single = BatchEnv::new(noisy_params(), 1, 50 + i as u64).unwrap();
+        assert_eq!(batch.target_depth(i).unwrap(), single.target_depth(0).unwrap());
+    }
+}
+
+#[test]
+fn snapshot_restores_a_bit_identical_continuation() {
+    let mut a = BatchEnv::new(noisy_params(), 5, 9).unwrap();
+    let mut out = StepOutput::new(&a);
+    for k in 0..10 {
+        a.step(&actions(5, k), out.buffers()).unwrap();
+    }
+    let mut b = BatchEnv::restore(&a.snapshot()).unwrap();
+    let mut out_b = StepOutput::new(&b);
+    for k in 10..30 {
+        a.step(&actions(5, k), out.buffers()).unwrap();
+        b.step(&actions(5, k), out_b.buffers()).unwrap();
+        assert_eq!(out, out_b);
+    }
+}
+
+#[test]
+fn bad_actions_are_refused_and_change_nothing() {
+    let mut env = BatchEnv::new(noisy_params(), 3, 1).unwrap();
+    let mut out = StepOutput::new(&env);
+    let before = env.snapshot();
+    let mut a = actions(3, 0);
+    a[3] = f64::NAN;
+    let e = env.step(&a, out.buffers()).unwrap_err();
+    assert!(e.to_string().contains("environment 1"), "{e}");
+    a[3] = f64::INFINITY;
+    assert!(env.step(&a, out.buffers()).is_err());
+    assert!(env.step(&a[..5], out.buffers()).is_err());
+    assert_eq!(env.snapshot(), before, "a refused step must not touch the state");
+}

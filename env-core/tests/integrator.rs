@@ -1,0 +1,72 @@
+//! RK4 convergence and the accuracy of the default physics step.
+
+mod common;
+use common::{quiet_auv, One};
+use env_core::auv::Auv;
+use env_core::linearize::nominal_conditions;
+use env_core::model::{rk4_step, State};
+
+fn run(dt: f64, duration: f64) -> State {
+    let mut p = quiet_auv();
+    // Smooth right-hand side: no drag kink, constant ballast (pumps off), a pitch transient.
+    p.hydrodynamics.drag_coefficient = 0.0;
+    p.hydrodynamics.surge_speed = 0.5;
+    let auv = Auv::new(&p);
+    let c = nominal_conditions(&p);
+    let mut s: State = [0.05, 0.0, 0.08, 40.0, 0.3, 0.1];
+    let steps = (duration / dt).round() as usize;
+    for k in 0..steps {
+        rk4_step(&auv, &c, &mut s, &[0.0; 2], k as f64 * dt, dt, p.vbs.tank_capacity);
+    }
+    s
+}
+
+fn distance(a: &State, b: &State) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn rk4_error_falls_sixteen_fold_when_the_step_halves() {
+    let duration = 60.0;
+    let reference = run(0.00625, duration);
+    let errors: Vec<f64> = [0.4, 0.2, 0.1]
+        .iter()
+        .map(|&dt| distance(&run(dt, duration), &reference))
+        .collect();
+    for pair in errors.windows(2) {
+        let ratio = pair[0] / pair[1];
+        eprintln!("errors {errors:?} ratio {ratio}");
+        assert!((13.0..21.0).contains(&ratio), "errors {errors:?}, ratio {ratio}");
+    }
+}
+
+/// A 600 s dive with pump reversals, noise off, at a given physics step.
+fn dive(physics_step: f64) -> Vec<f64> {
+    let mut p = quiet_auv();
+    p.timing.physics_step = physics_step;
+    let mut one = One::new(p);
+    (0..600)
+        .map(|k| {
+            let c = match k {
+                0..=39 => [0.6, 0.4],
+                40..=199 => [0.0, 0.0],
+                200..=229 => [-0.8, -0.5],
+                230..=399 => [0.1, -0.1],
+                _ => [-0.2, 0.3],
+            };
+            one.step(&c);
+            one.depth()
+        })
+        .collect()
+}
+
+#[test]
+fn the_default_step_stays_within_a_millimetre_of_a_ten_times_finer_one() {
+    let coarse = dive(0.1);
+    let fine = dive(0.01);
+    let worst = coarse.iter().zip(&fine).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+
+    eprintln!("max depth difference over 600 s: {worst:e} m");
+    assert!(coarse[599] > 5.0, "the dive must go somewhere: {}", coarse[599]);
+    assert!(worst < 1e-3, "max depth difference {worst} m");
+}
