@@ -116,13 +116,13 @@ impl Auv {
         self.drag.integrals(w_r, q)
     }
 
-    /// External force Z and moment M (without the inertial terms).
+    /// External force Z and moment M (without the inertial terms); `sin_cos` is that of theta.
     #[inline]
-    pub fn force_moment(&self, c: &Conditions, s: &State, t: f64) -> (f64, f64) {
+    pub fn force_moment(&self, c: &Conditions, s: &State, t: f64, sin_cos: (f64, f64)) -> (f64, f64) {
         let g = self.water.gravity;
         let d = &self.derivatives;
-        let (w, q, theta, z) = (s[W], s[Q], s[THETA], s[Z]);
-        let (sin_t, cos_t) = libm::sincos(theta);
+        let (w, q, z) = (s[W], s[Q], s[Z]);
+        let (sin_t, cos_t) = sin_cos;
         let rho = self.water.density(c.water_density, z);
         let volume = self.water.volume(self.geometry.volume, c.water_density, z);
         let weight = self.mass * g;
@@ -159,9 +159,9 @@ impl Dynamics for Auv {
 
     #[inline]
     fn derivatives(&self, c: &Conditions, s: &State, flow: &[f64; 2], t: f64) -> State {
-        let (force, moment) = self.force_moment(c, s, t);
-        let mi = &self.mass_matrix_inverse;
         let (sin_t, cos_t) = libm::sincos(s[THETA]);
+        let (force, moment) = self.force_moment(c, s, t, (sin_t, cos_t));
+        let mi = &self.mass_matrix_inverse;
         [
             mi[0][0] * force + mi[0][1] * moment,
             mi[1][0] * force + mi[1][1] * moment,
