@@ -174,13 +174,13 @@ def record(
     ``info`` (``depth``, ``heave_velocity``, ``pitch``, ``ballast``,
     ``pump_flow``, ``step_energy`` and, when present, ``depth_error`` and
     ``time``).  Time is ``info["time"]`` when the env gives it, else the step
-    index times ``control_period`` (default: the env's ``control_period`` or
-    ``dt`` attribute, else 1 s).  A single env stops at the end of its episode.
+    index times ``control_period`` (default: the env's
+    ``params["timing"]["control_period"]``, else its ``control_period`` attribute,
+    else 1 s).  A single env stops at the end of its episode.
     """
     vector = _is_vector(env)
     if control_period is None:
-        u = getattr(env, "unwrapped", env)
-        control_period = float(getattr(u, "control_period", getattr(u, "dt", 1.0)) or 1.0)
+        control_period = _control_period(env)
     obs, _ = env.reset(seed=seed)
     rows: dict[str, list] = {k: [] for k in ("time", "depth", "heave_velocity", "pitch", "ballast", "pump_flow", "step_energy", "depth_error")}
     for i in range(int(steps)):
@@ -202,6 +202,14 @@ def record(
         # depth_error is depth minus target (see the env docs), so the target follows
         out["target_depth"] = out["depth"] - out["depth_error"]
     return out
+
+
+def _control_period(env) -> float:
+    u = getattr(env, "unwrapped", env)
+    try:
+        return float(u.params["timing"]["control_period"])
+    except Exception:  # noqa: BLE001 - any env without vbs_gym's params
+        return float(getattr(u, "control_period", 1.0) or 1.0)
 
 
 def _is_vector(env) -> bool:
