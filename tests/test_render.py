@@ -9,6 +9,7 @@ import statistics
 import sys
 import time
 import types
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -193,23 +194,30 @@ def test_pycnocline_target_and_readout_are_drawn():
     assert d[:, r.info_x0 :].any() and not d[:, : r.info_x0].any()
 
 
-def test_extreme_and_odd_inputs_do_not_break_the_frame():
-    r = Renderer("auv")
+@pytest.mark.parametrize("vehicle", ["auv", "buoy"])
+def test_extreme_and_odd_inputs_do_not_break_the_frame(vehicle):
+    r = Renderer(vehicle)
+    n = 2 if vehicle == "auv" else 1
     for kw in (
         dict(depth=-3.0),
         dict(depth=250.0),
         dict(depth=float("nan")),
         dict(pitch=math.pi / 2),
         dict(pitch=-3.0),
-        dict(ballast=[9.0, -9.0], pump_flow=[1.0, -1.0]),
-        dict(ballast=np.array([0.1, 0.2], np.float32), pump_flow=(0.0, 0.0), time=np.float64(3.0)),
+        dict(ballast=[9.0, -9.0][:n], pump_flow=[1.0, -1.0][:n]),
+        dict(ballast=np.array([0.1, 0.2][:n], np.float32), pump_flow=(0.0, 0.0)[:n], time=np.float64(3.0)),
         dict(target_depth=-5.0),
         dict(max_flow=0.0),
+        dict(crush_depth=100.0),  # the buoy at sea: a few pixels at full scale
         dict(crush_depth=5000.0),
+        dict(crush_depth=0.5),
         dict(pycnocline=dict(density_jump=-2.0, center_depth=60.0, thickness=0.0)),
     ):
-        img = r.draw(auv_frame(**kw))
+        img = r.draw(FRAMES[vehicle](**kw))
         assert img.shape == (400, 600, 3) and img.dtype == np.uint8, kw
+    # the vehicle stays visible in the column even at full-ocean scale
+    ys, _ = colour_rows(r.draw(FRAMES[vehicle](crush_depth=1000.0, depth=500.0)), r.column_box)
+    assert len(ys) >= 10
 
 
 def test_bad_arguments_raise():
@@ -275,7 +283,7 @@ def test_rgb_array_close_is_a_no_op():
 
 # ----------------------------------------------------------------------------
 # the environments' render modes (need the built extension and the env classes)
-ENV_IDS = ["VBSHover-v0", "VBSBuoy-v0"]
+ENV_IDS = ["VBSHover-v0", "VBSBuoy-v0", "VBSBuoySea-v0"]
 
 
 def _env_renders(env_id: str) -> str | None:
@@ -336,13 +344,17 @@ def test_env_passes_check_env_with_render_check(env_id, monkeypatch):
 
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
     monkeypatch.setenv("SDL_AUDIODRIVER", "dummy")
-    env = gym.make(env_id, render_mode="rgb_array")
-    check_env(env.unwrapped)  # skip_render_check=False by default
-    env.close()
-    # render_mode=None: check_env makes one env per declared mode (human included)
-    env = gym.make(env_id)
-    check_env(env.unwrapped)
-    env.close()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env = gym.make(env_id, render_mode="rgb_array")
+        check_env(env.unwrapped)  # skip_render_check=False by default
+        env.close()
+        # render_mode=None: check_env makes one env per declared mode (human included)
+        env = gym.make(env_id)
+        check_env(env.unwrapped)
+        env.close()
+    about_render = [str(w.message) for w in caught if "render" in str(w.message).lower()]
+    assert not about_render, about_render
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -353,7 +365,7 @@ def test_env_record_video_writes_an_mp4(env_id, tmp_path):
     from gymnasium.wrappers import RecordVideo
 
     env = gym.make(env_id, render_mode="rgb_array", max_episode_steps=40)
-    env = RecordVideo(env, str(tmp_path), episode_trigger=lambda e: True, disable_logger=True)
+    env = RecordVideo(env, str(tmp_path / "videos"), episode_trigger=lambda e: True, disable_logger=True)
     env.reset(seed=0)
     done = False
     steps = 0
@@ -362,8 +374,8 @@ def test_env_record_video_writes_an_mp4(env_id, tmp_path):
         done = term or trunc
         steps += 1
     env.close()
-    videos = sorted(tmp_path.glob("*.mp4"))
-    assert videos, list(tmp_path.iterdir())
+    videos = sorted((tmp_path / "videos").glob("*.mp4"))
+    assert videos, list((tmp_path / "videos").iterdir())
     data = videos[0].read_bytes()
     assert len(data) > 1000 and data[4:8] == b"ftyp"  # an ISO-BMFF (MP4) file
 

@@ -12,7 +12,8 @@ The picture has three panels:
   (dashed red), the pycnocline when there is one (a tinted band where the
   density changes, centre dashed), and the vehicle at its depth and pitch on
   the depth scale.  At full-ocean scale a 3 m AUV is a few pixels, so there the
-  hull is drawn no shorter than 12 px and no thinner than 3 px, and two markers
+  hull is drawn no shorter than 12 px and no thinner than 3 px (the buoy no
+  smaller than 6 px across), and two markers
   point at its depth; the bracket on the right shows the close-up's window.
 * **close-up** (middle): a window centred on the vehicle, exactly to scale
   (the same metres per pixel on both axes): the Myring hull (3 m x 0.35 m) or
@@ -510,7 +511,11 @@ class Renderer:
         if len(self._sprites) > 512:
             self._sprites.clear()
         theta = key[1] / 10.0 * math.pi / 180.0
-        sp = self._auv_sprite(k, theta, min_r, min_half, detail) if self.vehicle == "auv" else self._buoy_sprite(k, detail)
+        sp = (
+            self._auv_sprite(k, theta, min_r, min_half, detail)
+            if self.vehicle == "auv"
+            else self._buoy_sprite(max(k, min_r / _BUOY_R), detail)
+        )
         self._sprites[key] = sp
         return sp
 
@@ -573,7 +578,8 @@ class Renderer:
         # signed distance to a vertical capsule: exact for two hemispheres + band
         d = R - np.sqrt(dx * dx + np.maximum(np.abs(dy) - hb, 0) ** 2)
         inside = d > 0.5
-        base = np.where((np.abs(dy) <= hb)[:, :, None], np.array(_BAND, np.float32), _HULL_F)
+        band = np.broadcast_to(np.abs(dy) <= hb, inside.shape)
+        base = np.where(band[:, :, None], np.array(_BAND, np.float32), _HULL_F)
         t = np.clip(d - 1.0, 0.0, 1.0)[:, :, None] if detail else 1.0
         rgb = (_EDGE_F + (base - _EDGE_F) * t + 0.5).astype(np.uint8)
         tanks, ports = [], []
@@ -664,7 +670,7 @@ class Renderer:
         if self.vehicle == "auv":
             sp = self._sprite(k, theta, min_r=1.5, min_half=6.0, detail=False)
         else:
-            sp = self._sprite(k, 0.0, detail=k * _BUOY_R > 12)
+            sp = self._sprite(k, 0.0, min_r=3.0, detail=k * _BUOY_R > 12)
         self._draw_body(img, cx, cy, sp, colbox, fill, flow, qmax)
         _fill_convex(img, [(x0 + 1, cy - 4), (x0 + 1, cy + 4), (x0 + 9, cy)], VEHICLE_COLOR)
         _fill_convex(img, [(x1 - 3, cy - 4), (x1 - 3, cy + 4), (x1 - 11, cy)], VEHICLE_COLOR)
@@ -782,8 +788,7 @@ class Renderer:
             except ImportError as e:  # pragma: no cover - pygame is a declared extra
                 raise ImportError('human rendering needs pygame: pip install "pygame>=2.1"') from e
             self._pygame = pygame
-            pygame.init()
-            pygame.display.init()
+            pygame.display.init()  # the display only: no audio device is opened
             pygame.display.set_caption("vbs-gym")
             self._screen = pygame.display.set_mode((self.width, self.height))
             self._clock = pygame.time.Clock()
