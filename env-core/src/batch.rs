@@ -373,6 +373,28 @@ impl BatchEnv {
         Ok(self.lane(i).time)
     }
 
+    /// Whether environment i's last step went non-finite (it was then kept at its last finite
+    /// state and its episode terminated).
+    pub fn fault(&self, i: usize) -> Result<bool> {
+        self.check_env(i)?;
+        Ok(self.lane(i).fault != 0.0)
+    }
+
+    /// Fill `out` with every environment's [`BatchEnv::fault`] flag.
+    pub fn faults(&self, out: &mut [bool]) -> Result<()> {
+        if out.len() != self.num_envs {
+            return Err(Error::Shape {
+                name: "faults".into(),
+                expected: self.num_envs.to_string(),
+                got: out.len().to_string(),
+            });
+        }
+        for (i, slot) in out.iter_mut().enumerate() {
+            *slot = self.lane(i).fault != 0.0;
+        }
+        Ok(())
+    }
+
     /// Total pump energy of environment i's episode so far (J).
     pub fn episode_energy(&self, i: usize) -> Result<f64> {
         self.check_env(i)?;
@@ -806,6 +828,7 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, rng: &mut Stream, 
             switch_to: lane.switch_to2,
         },
     ];
+    let (start_state, start_pumps) = (s, pumps);
     let t0 = lane.steps * p.timing.control_period;
     let mut energy = 0.0;
     let mut c = Conditions {
@@ -835,6 +858,13 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, rng: &mut Stream, 
         }
         rk4_step(k.dynamics, &c, &mut s, &flow, t, dt, cap);
     }
+    // Never hand back a non-finite state: keep the last finite one, flag the fault and end the
+    // episode (parameters that make the RK4 step unstable are the usual cause).
+    let fault = !(s.iter().all(|x| x.is_finite()) && energy.is_finite());
+    if fault {
+        (s, pumps, energy) = (start_state, start_pumps, 0.0);
+    }
+    lane.fault = if fault { 1.0 } else { 0.0 };
     lane.steps += 1.0;
     lane.time = lane.steps * p.timing.control_period;
     (
@@ -871,7 +901,7 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, rng: &mut Stream, 
         reward: -(terms[0] + terms[1] + terms[2]),
         reward_terms: terms,
         energy,
-        terminated: s[Z] >= p.episode.crush_depth,
+        terminated: fault || s[Z] >= p.episode.crush_depth,
         truncated: lane.time >= p.episode.max_time - 1e-9,
     }
 }

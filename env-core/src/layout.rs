@@ -63,6 +63,8 @@ lane_fields!(
     time,
     steps,
     energy_total,
+    // 1 when the last step went non-finite (the state was kept).
+    fault,
     // Episode draws.
     target_depth,
     drag_coefficient,
