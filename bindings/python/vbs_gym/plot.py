@@ -99,7 +99,7 @@ def _draw(traces: dict[str, dict[str, np.ndarray]], path, title, figsize=(11, 8.
         c = colors[i % len(colors)]
         t = tr["time"]
         lab = None if single else name
-        ax[0].plot(t, tr["depth"], color=c, lw=1.6, label=lab)
+        ax[0].plot(t, tr["depth"], color=c, lw=1.6, label="depth" if single else name)
         if "target_depth" in tr:
             key = tuple(np.round(tr["target_depth"], 6))
             if key not in target_drawn:

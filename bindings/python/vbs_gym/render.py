@@ -657,7 +657,7 @@ class Renderer:
         if 0 <= target <= crush:
             yt = ys + target * k
             _hline(img, yt, x0, x1, _TARGET, dash=(7, 4))
-            _text(img, x0 + 3, yt - 2, f"target {target:g} m", _TARGET, "small", "l", "b")
+            _text(img, x0 + 13, yt - 2, f"target {target:g} m", _TARGET, "small", "l", "b")
         # the close-up's window, as a bracket on the right
         ztop, zbot = self._closeup_window(z, crush)
         ya, yb = max(ys + ztop * k, self.header_h), min(ys + zbot * k, H - 1)
