@@ -150,3 +150,33 @@ def test_record_builds_a_plottable_trace(tmp_path):
     p = tmp_path / "rec.png"
     plot.episode(tr, path=p)
     assert_png(p)
+
+
+def _gym_with_vbs():
+    try:
+        import gymnasium as gym
+
+        import vbs_gym  # noqa: F401
+    except Exception as e:  # noqa: BLE001
+        pytest.skip(f"vbs_gym is not importable ({e!r}); build it with maturin develop")
+    return gym
+
+
+@pytest.mark.parametrize("vector", [False, True])
+def test_record_from_the_env(vector, tmp_path):
+    gym = _gym_with_vbs()
+    if vector:
+        env = gym.make_vec("VBSHover-v0", num_envs=2, max_episode_steps=25)
+    else:
+        env = gym.make("VBSHover-v0", max_episode_steps=25)
+    tr = plot.record(env, lambda obs: np.full(obs.shape[:-1] + (2,), 0.5, np.float32), steps=100, seed=3)
+    env.close()
+    assert len(tr["time"]) == 25  # stops at the truncation
+    np.testing.assert_allclose(tr["time"], np.arange(1, 26) * 1.0)
+    assert tr["ballast"].shape == (25, 2) and tr["pump_flow"].shape == (25, 2)
+    np.testing.assert_allclose(tr["target_depth"], 60.0, atol=1e-9)
+    assert tr["depth"][-1] > tr["depth"][0]  # flooding: it sinks
+    if not vector:
+        p = tmp_path / "rec.png"
+        plot.episode(tr, path=p)
+        assert_png(p)

@@ -374,10 +374,46 @@ def test_env_record_video_writes_an_mp4(env_id, tmp_path):
         done = term or trunc
         steps += 1
     env.close()
-    videos = sorted((tmp_path / "videos").glob("*.mp4"))
-    assert videos, list((tmp_path / "videos").iterdir())
+    assert_playable_mp4(tmp_path / "videos", frames=steps + 1)  # the reset frame and one a step
+
+
+def assert_playable_mp4(folder: Path, frames: int):
+    videos = sorted(folder.glob("*.mp4"))
+    assert len(videos) == 1, list(folder.iterdir())
     data = videos[0].read_bytes()
     assert len(data) > 1000 and data[4:8] == b"ftyp"  # an ISO-BMFF (MP4) file
+    imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
+    reader = imageio_ffmpeg.read_frames(str(videos[0]))
+    meta = next(reader)
+    n = sum(1 for _ in reader)  # decodes every frame
+    assert tuple(meta["size"]) == (600, 400)
+    assert abs(n - frames) <= 1, (n, frames)
+
+
+def test_env_record_video_of_an_lqr_episode(tmp_path):
+    """The issue's case: a playable MP4 of an LQR dive (the first 120 s)."""
+    _needs_render("VBSHover-v0")
+    pytest.importorskip("moviepy")
+    try:
+        from vbs_gym.baselines import LQR
+    except Exception as e:  # noqa: BLE001
+        pytest.skip(f"vbs_gym.baselines.LQR is not available: {e!r}")
+    import gymnasium as gym
+    from gymnasium.wrappers import RecordVideo
+
+    env = gym.make("VBSHover-v0", render_mode="rgb_array", sensor_noise=False, max_episode_steps=120)
+    policy = LQR(env)
+    env = RecordVideo(env, str(tmp_path / "videos"), episode_trigger=lambda e: True, disable_logger=True)
+    obs, _ = env.reset(seed=0)
+    steps, done = 0, False
+    while not done:
+        action = np.asarray(policy(np.asarray(obs)[None]), np.float32).reshape(env.action_space.shape)
+        obs, _, term, trunc, info = env.step(action)
+        done = term or trunc
+        steps += 1
+    env.close()
+    assert steps == 120 and info["depth"] > 10.0  # it dives
+    assert_playable_mp4(tmp_path / "videos", frames=steps + 1)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

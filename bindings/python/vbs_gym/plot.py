@@ -176,7 +176,7 @@ def record(
     ``time``).  Time is ``info["time"]`` when the env gives it, else the step
     index times ``control_period`` (default: the env's
     ``params["timing"]["control_period"]``, else its ``control_period`` attribute,
-    else 1 s).  A single env stops at the end of its episode.
+    else 1 s).  Recording stops at the end of the (first environment's) episode.
     """
     vector = _is_vector(env)
     if control_period is None:
@@ -195,7 +195,7 @@ def record(
         rows["pump_flow"].append(np.asarray(info["pump_flow"], np.float64).reshape(-1))
         if "depth_error" in info:
             rows["depth_error"].append(float(info["depth_error"]))
-        if not vector and (term or trunc):
+        if bool(np.asarray(term).reshape(-1)[0]) or bool(np.asarray(trunc).reshape(-1)[0]):
             break
     out = {k: np.asarray(v) for k, v in rows.items() if len(v)}
     if len(rows["depth_error"]) == len(rows["depth"]):
