@@ -59,6 +59,7 @@ _HULL_F = np.array(VEHICLE_COLOR, np.float32)
 _BAND = (150, 150, 160)  # buoy middle body
 _TANK_AIR = (225, 232, 238)
 _TANK_WATER = (30, 110, 230)
+_WATER_U8 = np.array(_TANK_WATER, np.uint8)
 _FLOOD = (70, 180, 255)
 _EXPEL = (255, 140, 40)
 _TARGET = (255, 70, 70)
@@ -530,7 +531,10 @@ class Renderer:
     def _finish(ox, oy, d, rgb, inside, detail, tanks, ports):
         rim = ((d > -0.5) & ~inside) if detail else np.zeros_like(inside)
         alpha = np.clip(d + 0.5, 0.0, 1.0)[:, :, None].astype(np.float32)
-        return dict(ox=ox, oy=oy, opaque=inside, rgb=rgb, rim=rim, alpha=alpha, tanks=tanks, ports=ports)
+        return dict(
+            ox=ox, oy=oy, opaque=inside, opaque3=inside[:, :, None], rgb=rgb, rim=rim, has_rim=bool(rim.any()),
+            alpha=alpha, tanks=tanks, ports=ports,
+        )
 
     def _auv_sprite(self, k, theta, min_r, min_half, detail):
         c, s = math.cos(theta), math.sin(theta)
@@ -565,7 +569,7 @@ class Renderer:
                 # the water surface stays level: measure it on the image's vertical
                 yc = -xt * k * s
                 ext = th * abs(c) + tl * abs(s)
-                tanks.append((interior, dy - yc + np.zeros_like(dx), -ext, ext))
+                tanks.append((interior[:, :, None], (dy - yc).ravel(), -ext, ext))
                 ports.append((xt * k * c + _AUV_D / 2 * k * s, -xt * k * s + _AUV_D / 2 * k * c))
         inside &= rpx > 0
         d = np.where(rpx > 0, d, -1.0)
@@ -587,7 +591,7 @@ class Renderer:
             wall = max(_BUOY_WALL * k, 2.0)
             tank = (d > wall) & (dy > hb)
             rgb[tank] = _TANK_AIR
-            tanks.append((tank, dy + np.zeros_like(dx), hb, hb + R - wall))
+            tanks.append((tank[:, :, None], dy.ravel(), hb, hb + R - wall))
             ports.append((0.0, hb + R))
         return self._finish(ox, oy, d, rgb, inside, detail, tanks, ports)
 
@@ -602,14 +606,16 @@ class Renderer:
         sl = (slice(cy0 - y0, cy1 - y0), slice(cx0 - x0, cx1 - x0))
         reg = img[cy0:cy1, cx0:cx1]
         rim = sp["rim"][sl]
-        if rim.any():
+        if sp["has_rim"]:
             a = sp["alpha"][sl][rim]
-            reg[rim] = (reg[rim] * (1 - a) + np.asarray(_EDGE, np.float32) * a).astype(np.uint8)
-        op = sp["opaque"][sl]
-        reg[op] = sp["rgb"][sl][op]
-        for (interior, coord, lo, hi), f in zip(sp["tanks"], fill):
+            reg[rim] = (reg[rim] * (1 - a) + _EDGE_F * a).astype(np.uint8)
+        np.copyto(reg, sp["rgb"][sl], where=sp["opaque3"][sl])
+        r0 = sl[0].start
+        for (interior, rows, lo, hi), f in zip(sp["tanks"], fill):
+            # the tank's water: its interior pixels in the rows below the level
             level = hi - (hi - lo) * float(f)
-            reg[interior[sl] & (coord[sl] >= level)] = _TANK_WATER
+            first = max(int(np.searchsorted(rows, level)) - r0, 0)
+            np.copyto(reg[first:], _WATER_U8, where=interior[sl][first:])
         for (px, py), q in zip(sp["ports"], flow):
             self._pump_arrow(img, icx + px, icy + py, float(q), max_flow, box)
 
