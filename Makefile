@@ -1,12 +1,37 @@
 # vbs-gym: `make demo` sets up and runs the main job; `make test` sets up and runs every test.
+#
+# `make test` creates .venv (with $(PYTHON)) if it is missing, installs the package with its
+# test extras (versions pinned in pyproject.toml), builds the extension with maturin, then runs
+# the lint, the Rust tests and pytest. pytest needs no display (SDL's dummy video driver).
 PYTHON ?= python3.11
 VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
+STAMP := $(VENV)/.installed
 
-.PHONY: test test-rust lint demo bench venv develop clean
+# pyo3 (the bindings crate, built by clippy and cargo test too) needs an interpreter at build time.
+export PYO3_PYTHON := $(abspath $(PY))
+export SDL_VIDEODRIVER ?= dummy
+export SDL_AUDIODRIVER ?= dummy
 
-test: lint test-rust
+.PHONY: test test-rust test-python lint demo bench venv develop clean
+
+test: develop lint test-rust test-python
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+
+# Install (or update) the package and its test extras when pyproject.toml changes.
+$(STAMP): pyproject.toml | $(PY)
+	$(PIP) install --upgrade pip "maturin>=1.9,<2"
+	$(PIP) install -e ".[test]"
+	touch $@
+
+venv: $(STAMP)
+
+# Rebuild the extension in place (incremental) after any Rust or Python change.
+develop: venv
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --skip-install
 
 lint:
 	cargo fmt --all --check
@@ -14,6 +39,9 @@ lint:
 
 test-rust:
 	cargo test --workspace
+
+test-python: develop
+	$(PY) -m pytest tests
 
 demo:
 	cargo run --release -p env-core --example dive

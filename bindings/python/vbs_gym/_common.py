@@ -1,0 +1,91 @@
+"""Pieces shared by the single and the vector environments."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from . import _core
+from ._config import EnvConfig
+
+#: Keys of every step's (and reset's) info, in this order.
+INFO_KEYS = (
+    "depth",
+    "heave_velocity",
+    "pitch",
+    "pitch_rate",
+    "ballast",
+    "pump_flow",
+    "step_energy",
+    "depth_error",
+    "reward_depth",
+    "reward_energy",
+    "reward_pitch",
+)
+#: Keys holding one value per tank.
+PER_TANK = ("ballast", "pump_flow")
+
+RENDER_FPS = 30
+UINT63 = 2**63 - 1
+
+
+def spaces_for(config: EnvConfig) -> tuple[spaces.Box, spaces.Box]:
+    """(observation space, action space) of one environment."""
+    dim = _core.AUV_OBS_DIM if config.vehicle == "auv" else _core.BUOY_OBS_DIM
+    obs = spaces.Box(low=-1.0, high=1.0, shape=(dim,), dtype=np.float32)
+    act = spaces.Box(low=-1.0, high=1.0, shape=(config.tanks,), dtype=np.float32)
+    return obs, act
+
+
+def info_row(info: dict[str, np.ndarray], i: int) -> dict[str, Any]:
+    """Environment i's info from the batch's info arrays: floats, and arrays per tank."""
+    out: dict[str, Any] = {}
+    for k in INFO_KEYS:
+        v = info[k]
+        out[k] = v[i].copy() if k in PER_TANK else float(v[i])
+    return out
+
+
+def make_renderer(config: EnvConfig):
+    try:
+        from .render import Renderer
+    except ImportError as e:  # pragma: no cover - render.py ships with the package
+        raise _core.VBSGymError(f"rendering is not available: {e}") from e
+    return Renderer(config.vehicle, config.render_mode, render_fps=RENDER_FPS)
+
+
+def frame(config: EnvConfig, core: _core.BatchEnv, last_info: dict[str, np.ndarray], i: int) -> dict[str, Any]:
+    """The frame dict that render.Renderer.draw takes, for environment i of `core`."""
+    p = config.params
+    state = core.state(i)
+    target = float(core.target_depths()[i])
+    pyc = p["water"]["pycnocline"]
+    tanks = config.tanks
+    return {
+        "time": float(core.times()[i]),
+        "depth": float(state[3]),
+        "pitch": float(state[2]),
+        "target_depth": target,
+        "crush_depth": float(p["episode"]["crush_depth"]),
+        "ballast": [float(x) for x in state[4 : 4 + tanks]],
+        "pump_flow": [float(x) for x in last_info["pump_flow"][i]],
+        "tank_capacity": float(p["vbs"]["tank_capacity"]),
+        "max_flow": float(p["vbs"]["max_flow"]),
+        "energy": float(core.episode_energies()[i]),
+        "depth_error": float(state[3] - target),
+        "pycnocline": (
+            {
+                "density_jump": float(pyc["density_jump"]),
+                "center_depth": float(pyc["center_depth"]),
+                "thickness": float(pyc["thickness"]),
+            }
+            if pyc["enabled"]
+            else None
+        ),
+    }
+
+
+def draw_seed(rng: np.random.Generator) -> int:
+    return int(rng.integers(0, UINT63))

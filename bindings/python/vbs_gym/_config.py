@@ -1,0 +1,217 @@
+"""Keyword arguments of the environments, resolved into one validated parameter tree.
+
+The single and the vector environments take the same keyword arguments; this module turns
+them into the JSON parameter document that the Rust core reads (over the defaults of the
+vehicle), so that every value is validated once, by the core, with messages naming the field.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import json
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from . import _core
+from ._core import OptionError, ParameterError, UnknownArgumentError
+
+RENDER_MODES = ("rgb_array", "human")
+OBS_MODES = ("sensors", "state")
+REWARD_WEIGHT_KEYS = ("depth", "energy", "pitch")
+
+
+def load_params(params: Any) -> dict:
+    """A parameter dict from ``None``, a mapping, or a path to a JSON file."""
+    if params is None:
+        return {}
+    if isinstance(params, Mapping):
+        return copy.deepcopy(dict(params))
+    if isinstance(params, (str, os.PathLike)):
+        path = os.fspath(params)
+        try:
+            with open(path, encoding="utf-8") as f:
+                text = f.read()
+        except OSError as e:
+            raise ParameterError(f"cannot read the parameter file {path!r}: {e.strerror or e}") from e
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise ParameterError(
+                f"the parameter file {path!r} is not valid JSON (line {e.lineno}, column {e.colno}): {e.msg}"
+            ) from e
+        if not isinstance(value, dict):
+            raise ParameterError(f"the parameter file {path!r} must hold a JSON object, got {type(value).__name__}")
+        return value
+    raise ParameterError(
+        f"params must be a dict (partial or whole parameter tree) or a path to a JSON file, "
+        f"got {type(params).__name__}"
+    )
+
+
+def check_unknown(env_name: str, unknown: Mapping[str, Any], allowed: list[str]) -> None:
+    """Raise UnknownArgumentError naming the closest valid keyword."""
+    if not unknown:
+        return
+    name = sorted(unknown)[0]
+    close = difflib.get_close_matches(name, allowed, n=1)
+    hint = f" Did you mean {close[0]!r}?" if close else ""
+    raise UnknownArgumentError(
+        f"{env_name} got an unknown keyword argument {name!r}.{hint} Valid keywords: {', '.join(allowed)}."
+    )
+
+
+def _finite_number(name: str, x: Any) -> float:
+    if isinstance(x, bool) or not isinstance(x, (int, float)) and not hasattr(x, "__float__"):
+        raise ParameterError(f"{name} must be a number, got {type(x).__name__}")
+    v = float(x)
+    if not math.isfinite(v):
+        raise ParameterError(f"{name} must be a finite number, got {v}")
+    return v
+
+
+@dataclass
+class EnvConfig:
+    """The resolved configuration of an environment (single or vector)."""
+
+    env_name: str
+    vehicle: str  # "auv" or "buoy"
+    base: str  # "auv", "buoy" or "buoy_sea"
+    params: dict  # the whole, validated parameter tree
+    render_mode: str | None
+    kwargs: dict = field(default_factory=dict)  # the keyword arguments as given
+
+    @property
+    def params_json(self) -> str:
+        return json.dumps(self.params)
+
+    @property
+    def control_period(self) -> float:
+        return float(self.params["timing"]["control_period"])
+
+    @property
+    def max_episode_steps(self) -> int:
+        """Steps until the core truncates an episode."""
+        return int(round(self.params["episode"]["max_time"] / self.control_period))
+
+    @property
+    def tanks(self) -> int:
+        return 2 if self.vehicle == "auv" else 1
+
+
+def resolve(
+    env_name: str,
+    vehicle: str,
+    *,
+    params: Any = None,
+    target_depth: Any = None,
+    sensor_noise: Any = None,
+    obs_mode: Any = None,
+    reward_weights: Any = None,
+    render_mode: Any = None,
+    max_episode_steps: Any = None,
+    sea: Any = False,
+) -> EnvConfig:
+    """Resolve the keyword arguments (see the env docstrings) into an :class:`EnvConfig`."""
+    kwargs = dict(
+        params=params,
+        target_depth=target_depth,
+        sensor_noise=sensor_noise,
+        obs_mode=obs_mode,
+        reward_weights=reward_weights,
+        render_mode=render_mode,
+        max_episode_steps=max_episode_steps,
+    )
+    if vehicle == "buoy":
+        if not isinstance(sea, bool):
+            raise ParameterError(f"sea must be True or False, got {sea!r}")
+        kwargs["sea"] = sea
+        base = "buoy_sea" if sea else "buoy"
+    else:
+        base = "auv"
+
+    over = load_params(params)
+    named = over.get("vehicle", vehicle)
+    if named != vehicle:
+        other = "VBSBuoy-v0" if named == "buoy" else "VBSHover-v0"
+        raise ParameterError(
+            f"{env_name} simulates the {vehicle!r} vehicle but params names vehicle = {named!r}; "
+            f"use {other} for that vehicle, or drop the `vehicle` field"
+        )
+
+    if target_depth is not None:
+        episode = over.setdefault("episode", {})
+        if isinstance(target_depth, (tuple, list)):
+            if len(target_depth) != 2:
+                raise ParameterError(
+                    f"target_depth must be a depth in m or a (low, high) range, got a sequence of "
+                    f"length {len(target_depth)}"
+                )
+            low = _finite_number("target_depth[0]", target_depth[0])
+            high = _finite_number("target_depth[1]", target_depth[1])
+            episode["target_depth_range"] = [low, high]
+        else:
+            episode["target_depth"] = _finite_number("target_depth", target_depth)
+            episode["target_depth_range"] = None
+
+    if sensor_noise is not None:
+        if not isinstance(sensor_noise, bool):
+            raise ParameterError(f"sensor_noise must be True or False, got {sensor_noise!r}")
+        over.setdefault("sensors", {})["enabled"] = sensor_noise
+
+    if obs_mode is not None:
+        if obs_mode not in OBS_MODES:
+            raise ParameterError(f"obs_mode must be one of {OBS_MODES}, got {obs_mode!r}")
+        over.setdefault("observation", {})["mode"] = obs_mode
+
+    if reward_weights is not None:
+        if not isinstance(reward_weights, Mapping):
+            raise ParameterError(
+                f"reward_weights must be a dict with keys {REWARD_WEIGHT_KEYS}, got {type(reward_weights).__name__}"
+            )
+        reward = over.setdefault("reward", {})
+        for k, v in reward_weights.items():
+            if k not in REWARD_WEIGHT_KEYS:
+                close = difflib.get_close_matches(str(k), REWARD_WEIGHT_KEYS, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise ParameterError(f"unknown reward weight {k!r}{hint}: the keys are {', '.join(REWARD_WEIGHT_KEYS)}")
+            reward[f"{k}_weight"] = _finite_number(f"reward_weights[{k!r}]", v)
+
+    if render_mode is not None and render_mode not in RENDER_MODES:
+        raise OptionError(f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}")
+
+    # The core validates everything and fills in the defaults.
+    full = json.loads(_core.resolve_params(json.dumps(over), base))
+
+    if max_episode_steps is not None:
+        if isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps, int) or max_episode_steps < 1:
+            raise OptionError(f"max_episode_steps must be a positive int or None, got {max_episode_steps!r}")
+        period = float(full["timing"]["control_period"])
+        core_steps = int(round(full["episode"]["max_time"] / period))
+        if max_episode_steps < core_steps:
+            full["episode"]["max_time"] = max_episode_steps * period
+            full = json.loads(_core.resolve_params(json.dumps(full), base))
+
+    return EnvConfig(
+        env_name=env_name,
+        vehicle=vehicle,
+        base=base,
+        params=full,
+        render_mode=render_mode,
+        kwargs=kwargs,
+    )
+
+
+def default_params(vehicle: str = "auv", *, sea: bool = False) -> dict:
+    """The whole default parameter tree as a dict.
+
+    ``vehicle`` is ``"auv"`` (VBSHover) or ``"buoy"`` (VBSBuoy: the fresh-water tank test, or
+    the sea setting with ``sea=True``).
+    """
+    if vehicle not in ("auv", "buoy"):
+        raise ParameterError(f"vehicle must be 'auv' or 'buoy', got {vehicle!r}")
+    base = "buoy_sea" if (vehicle == "buoy" and sea) else vehicle
+    return json.loads(_core.default_params(base))

@@ -1,0 +1,350 @@
+"""The single environments: ``VBSHover-v0`` (the AUV) and ``VBSBuoy-v0`` (the stand-alone VBS)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from . import _common, _config, _core
+from ._core import ResetNeeded
+
+_COMMON_ARGS = """\
+    All keyword-only, the same for the single and the vector environment:
+
+    * ``params``: a dict (a partial or whole parameter tree in env-core's JSON format, see
+      :func:`vbs_gym.default_params`) or a path to such a JSON file. What it leaves out keeps
+      the default. Unknown fields and invalid values raise :class:`vbs_gym.ParameterError`
+      naming the field.
+    * ``target_depth``: a depth in m, or a ``(low, high)`` range drawn uniformly per episode.
+      Default: the parameter tree's (``episode.target_depth``).
+    * ``sensor_noise``: ``True``/``False`` switches the sensor model (noise, per-episode bias,
+      quantisation) on or off. Default: on.
+    * ``obs_mode``: ``"sensors"`` (what the vehicle measures, the default) or ``"state"``
+      (the true state, privileged).
+    * ``reward_weights``: a dict with any of the keys ``depth``, ``energy``, ``pitch``.
+    * ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"``.
+    * ``max_episode_steps``: caps the episode length in steps (the core truncates at
+      ``min(episode.max_time / timing.control_period, max_episode_steps)``). ``gym.make``
+      applies its ``TimeLimit`` with the registered value, which equals the default
+      horizon; pass ``max_episode_steps=...`` to ``gym.make`` with a longer ``episode.max_time``.
+"""
+
+
+class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
+    metadata = {"render_modes": list(_config.RENDER_MODES), "render_fps": _common.RENDER_FPS}
+    _vehicle = "auv"
+    _env_name = "VBSHover-v0"
+
+    def _setup(self, kwargs: dict[str, Any], unknown: dict[str, Any], allowed: list[str]) -> None:
+        _config.check_unknown(self._env_name, unknown, allowed)
+        self.config = _config.resolve(self._env_name, self._vehicle, **kwargs)
+        self.render_mode = self.config.render_mode
+        self.observation_space, self.action_space = _common.spaces_for(self.config)
+        self._core = _core.BatchEnv(self.config.params_json, base=self.config.base, num_envs=1, seed=0)
+        self._seeded = False
+        self._has_reset = False
+        self._last_info: dict[str, np.ndarray] | None = None
+        self._renderer = None
+
+    # -- Gymnasium API -------------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            core_seed: int | None = int(seed)
+        elif not self._seeded:
+            # First reset without a seed: a seed from np_random (OS entropy unless seeded).
+            core_seed = _common.draw_seed(self.np_random)
+        else:
+            core_seed = None  # continue the stream
+        self._seeded = True
+        obs, info = self._core.reset(None, [core_seed])
+        self._has_reset = True
+        self._last_info = info
+        if self.render_mode == "human":
+            self.render()
+        return obs[0], _common.info_row(info, 0)
+
+    def step(self, action):
+        if not self._has_reset:
+            raise ResetNeeded(f"{self._env_name}: call reset() before step()")
+        obs, reward, terminated, truncated, info = self._core.step(action)
+        self._last_info = info
+        if self.render_mode == "human":
+            self.render()
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), _common.info_row(info, 0)
+
+    def render(self):
+        if self.render_mode is None:
+            assert self.spec is None or self.spec.id is not None
+            gym.logger.warn(
+                "You are calling render method without specifying any render mode. "
+                f'You can specify the render_mode at initialization, e.g. gym.make("{self._env_name}", '
+                'render_mode="rgb_array")'
+            )
+            return None
+        if self._last_info is None:
+            raise ResetNeeded(f"{self._env_name}: call reset() before render()")
+        if self._renderer is None:
+            self._renderer = _common.make_renderer(self.config)
+        image = self._renderer.draw(_common.frame(self.config, self._core, self._last_info, 0))
+        if self.render_mode == "human":
+            self._renderer.show(image)
+            return None
+        return image
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # -- extras --------------------------------------------------------------------------------
+
+    @property
+    def params(self) -> dict:
+        """The whole parameter tree in use (a copy)."""
+        return _config.load_params(self.config.params)
+
+    @property
+    def max_episode_steps(self) -> int:
+        """Steps until the core truncates the episode."""
+        return self.config.max_episode_steps
+
+    @property
+    def target_depth(self) -> float:
+        """This episode's target depth (m)."""
+        return float(self._core.target_depths()[0])
+
+    @property
+    def state(self) -> np.ndarray:
+        """The true plant state [w, q, theta, z, m1, m2] (m1 only, padded with 0, for the buoy)."""
+        return self._core.state(0)
+
+    def set_state(self, state) -> None:
+        """Overwrite the plant state [w, q, theta, z, m1, m2] (pumps, clock and draws are kept)."""
+        self._core.set_state(0, [float(x) for x in state])
+
+    def __getstate__(self):
+        d = self.__dict__.copy()
+        d["_renderer"] = None
+        return d
+
+    def __setstate__(self, d):
+        self.__dict__.update(d)
+
+
+class VBSHoverEnv(_VBSEnv):
+    """Depth control of a 3 m AUV by two pump-driven variable-buoyancy systems, propeller off.
+
+    ## Description
+
+    The vehicle of Tiwari and Sharma hovers with its propeller off and changes depth only by
+    pumping water into or out of two ballast tanks, one forward (x = +1 m) and one aft
+    (x = -1 m). Pumping differently fore and aft pitches it. The plant (Myring hull, the
+    paper's hydrodynamic derivatives, cross-flow drag, pumps with a valve delay, slew and
+    pressure limits, sensors with noise and bias, optional pycnocline, current and payload
+    release) is integrated by RK4 in Rust; see ``shared/MODEL.md``. The task: reach and hold
+    the target depth (default 60 m) with little pump energy and little pitch.
+
+    ## Action Space
+
+    ``Box(-1, 1, (2,), float32)``: one command per pump (forward, aft), the fraction of the
+    maximum flow (5 kg/min); positive floods (takes water in, heavier), negative expels.
+    Values outside [-1, 1] are clipped; NaN or infinite values raise
+    :class:`vbs_gym.ActionError`. A float32/float64 array or a list of floats.
+
+    ## Observation Space
+
+    ``Box(-1, 1, (9,), float32)``, each quantity divided by its scale and clipped to [-1, 1]:
+
+    | Num | Observation                          | Scale (default)      |
+    |-----|--------------------------------------|----------------------|
+    | 0   | depth error (measured - target), m   | 100 m                |
+    | 1   | depth, m                             | 100 m                |
+    | 2   | heave velocity, m/s                  | 0.5 m/s              |
+    | 3   | pitch, rad (nose-up positive)        | 30 deg               |
+    | 4   | pitch rate, rad/s                    | 0.1 rad/s            |
+    | 5-6 | ballast of tank 1 / 2, kg            | tank capacity 2.5 kg |
+    | 7-8 | pump flow 1 / 2, kg/s                | max flow 5 kg/min    |
+
+    With ``obs_mode="sensors"`` (default) these are sensor readings; with ``"state"`` the
+    true values.
+
+    ## Rewards
+
+    ``r = -(w_depth |z - z_target| / 10 m + w_energy E_step / 100 J + w_pitch |theta| / 10 deg)``
+    with weights ``depth = 1``, ``energy = 0.1``, ``pitch = 0.1`` by default. Each term is in
+    the step's info (``reward_depth``, ``reward_energy``, ``reward_pitch``).
+
+    ## Starting State
+
+    At the surface, at rest, level, neutrally ballasted (both tanks half full), pumps off with
+    the valves set for neither direction. The target depth is fixed or drawn per episode.
+
+    ## Episode End
+
+    * Termination: the depth reaches ``episode.crush_depth`` (seabed / crush depth, 100 m).
+    * Truncation: the episode time reaches ``episode.max_time`` (1200 s = 1200 steps of 1 s);
+      registered with ``max_episode_steps=1200``.
+
+    ## Info
+
+    Every step: ``depth``, ``heave_velocity``, ``pitch``, ``pitch_rate`` (true values),
+    ``ballast`` and ``pump_flow`` (arrays, kg and kg/s per tank), ``step_energy`` (J),
+    ``depth_error`` (m, true depth - target), and the reward terms. Reset gives the same keys
+    (energy and reward terms 0).
+
+    ## Arguments
+
+    ```python
+    import gymnasium as gym
+    env = gym.make("vbs_gym:VBSHover-v0", target_depth=(20.0, 60.0), sensor_noise=False)
+    ```
+
+{args}
+    ## Seeding
+
+    ``reset(seed=s)`` restarts the environment's own random stream (ChaCha8, portable) at seed
+    s; ``reset()`` continues it (the first reset without a seed draws one from the OS).
+    """
+
+    _vehicle = "auv"
+    _env_name = "VBSHover-v0"
+    _KWARGS = [
+        "params",
+        "target_depth",
+        "sensor_noise",
+        "obs_mode",
+        "reward_weights",
+        "render_mode",
+        "max_episode_steps",
+    ]
+
+    def __init__(
+        self,
+        *,
+        params: dict | str | None = None,
+        target_depth: float | tuple[float, float] | None = None,
+        sensor_noise: bool | None = None,
+        obs_mode: str | None = None,
+        reward_weights: dict[str, float] | None = None,
+        render_mode: str | None = None,
+        max_episode_steps: int | None = None,
+        **unknown: Any,
+    ):
+        self._setup(
+            dict(
+                params=params,
+                target_depth=target_depth,
+                sensor_noise=sensor_noise,
+                obs_mode=obs_mode,
+                reward_weights=reward_weights,
+                render_mode=render_mode,
+                max_episode_steps=max_episode_steps,
+            ),
+            unknown,
+            self._KWARGS,
+        )
+
+
+class VBSBuoyEnv(_VBSEnv):
+    """Depth control of the stand-alone variable-buoyancy system (one pump), in heave only.
+
+    ## Description
+
+    The VBS of Tiwari and Sharma on its own: two 150 mm hemispheres with one ballast tank and
+    one pump, moving only up and down (``shared/MODEL.md`` section 8). By default the paper's
+    fresh-water tank test: a 2.0 m target in a 2.5 m tank; ``sea=True`` puts it at sea
+    (1025 kg/m^3, 100 m water column, 60 m target).
+
+    ## Action Space
+
+    ``Box(-1, 1, (1,), float32)``: the pump command, the fraction of the maximum flow;
+    positive floods (heavier), negative expels. Clipped to [-1, 1]; NaN or infinite values
+    raise :class:`vbs_gym.ActionError`.
+
+    ## Observation Space
+
+    ``Box(-1, 1, (5,), float32)``: ``[depth error, depth, heave velocity, ballast, pump
+    flow]``, each divided by its scale (2.5 m, 2.5 m, 0.5 m/s, tank capacity, max flow in the
+    tank; 100 m for depths at sea) and clipped to [-1, 1].
+
+    ## Rewards
+
+    ``r = -(w_depth |z - z_target| / depth_scale + w_energy E_step / 100 J)`` with
+    ``depth_scale`` 0.5 m in the tank (10 m at sea); there is no pitch.
+
+    ## Starting State
+
+    At the surface, at rest, neutrally ballasted, pump off.
+
+    ## Episode End
+
+    * Termination: the depth reaches ``episode.crush_depth`` (the tank floor, 2.5 m; 100 m at
+      sea).
+    * Truncation: ``episode.max_time`` (300 s in the tank, registered as
+      ``max_episode_steps=300``; 1200 s at sea, registered as ``VBSBuoySea-v0``).
+
+    ## Info
+
+    As VBSHover: ``depth``, ``heave_velocity``, ``pitch`` and ``pitch_rate`` (0),
+    ``ballast`` and ``pump_flow`` (arrays of one value), ``step_energy``, ``depth_error`` and
+    the reward terms.
+
+    ## Arguments
+
+    ```python
+    import gymnasium as gym
+    env = gym.make("vbs_gym:VBSBuoy-v0")            # tank test
+    env = gym.make("vbs_gym:VBSBuoySea-v0")         # at sea (sea=True)
+    ```
+
+    * ``sea``: ``False`` (the tank test, default) or ``True`` (at sea).
+{args}"""
+
+    _vehicle = "buoy"
+    _env_name = "VBSBuoy-v0"
+    _KWARGS = [
+        "params",
+        "target_depth",
+        "sensor_noise",
+        "obs_mode",
+        "reward_weights",
+        "render_mode",
+        "max_episode_steps",
+        "sea",
+    ]
+
+    def __init__(
+        self,
+        *,
+        params: dict | str | None = None,
+        target_depth: float | tuple[float, float] | None = None,
+        sensor_noise: bool | None = None,
+        obs_mode: str | None = None,
+        reward_weights: dict[str, float] | None = None,
+        render_mode: str | None = None,
+        max_episode_steps: int | None = None,
+        sea: bool = False,
+        **unknown: Any,
+    ):
+        self._setup(
+            dict(
+                params=params,
+                target_depth=target_depth,
+                sensor_noise=sensor_noise,
+                obs_mode=obs_mode,
+                reward_weights=reward_weights,
+                render_mode=render_mode,
+                max_episode_steps=max_episode_steps,
+                sea=sea,
+            ),
+            unknown,
+            self._KWARGS,
+        )
+
+
+VBSHoverEnv.__doc__ = VBSHoverEnv.__doc__.replace("{args}", _COMMON_ARGS)
+VBSBuoyEnv.__doc__ = VBSBuoyEnv.__doc__.replace("{args}", _COMMON_ARGS)

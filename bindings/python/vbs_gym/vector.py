@@ -1,0 +1,370 @@
+"""Native vector environments over the batched Rust core (Gymnasium ``VectorEnv``).
+
+``gym.make_vec("VBSHover-v0", num_envs=N)`` uses these by default. All three of Gymnasium's
+autoreset modes are implemented here, over the core's masked reset and masked step, so that
+the results equal those of a ``SyncVectorEnv`` of single environments in the same mode, with
+the same seeds and actions, bit for bit.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+from . import _common, _config, _core
+from ._core import OptionError, ResetNeeded
+from .envs import _COMMON_ARGS
+
+_VECTOR_ARGS = """\
+    The vector environment adds:
+
+    * ``num_envs``: the number of environments (default 1).
+    * ``autoreset_mode``: ``"next_step"`` (default), ``"same_step"`` or ``"disabled"``
+      (or a ``gymnasium.vector.AutoresetMode``); also in ``metadata["autoreset_mode"]`` and
+      in the ``autoreset_mode`` attribute (which torchrl reads).
+    * ``threads``: worker threads of the core's step (default 1; results do not depend on it).
+"""
+
+
+def _autoreset_mode(mode: Any) -> AutoresetMode:
+    if isinstance(mode, AutoresetMode):
+        return mode
+    try:
+        return AutoresetMode(mode)
+    except ValueError:
+        raise OptionError(
+            f"autoreset_mode must be one of {[m.value for m in AutoresetMode]} or an AutoresetMode, got {mode!r}"
+        ) from None
+
+
+class _VBSVectorEnv(gym.vector.VectorEnv):
+    metadata = {
+        "render_modes": list(_config.RENDER_MODES),
+        "render_fps": _common.RENDER_FPS,
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
+    _vehicle = "auv"
+    _env_name = "VBSHover-v0"
+
+    def _setup(
+        self,
+        num_envs: int,
+        autoreset_mode: Any,
+        threads: int,
+        kwargs: dict[str, Any],
+        unknown: dict[str, Any],
+        allowed: list[str],
+    ) -> None:
+        _config.check_unknown(self._env_name + " (vector)", unknown, allowed)
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise OptionError(f"num_envs must be a positive int, got {num_envs!r}")
+        self.config = _config.resolve(self._env_name, self._vehicle, **kwargs)
+        self.num_envs = int(num_envs)
+        self.autoreset_mode = _autoreset_mode(autoreset_mode)
+        self.metadata = dict(type(self).metadata)
+        self.metadata["autoreset_mode"] = self.autoreset_mode
+        self.render_mode = self.config.render_mode
+        self.single_observation_space, self.single_action_space = _common.spaces_for(self.config)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._core = _core.BatchEnv(
+            self.config.params_json, base=self.config.base, num_envs=self.num_envs, seed=0, threads=threads
+        )
+        self._seeded = np.zeros(self.num_envs, dtype=np.bool_)
+        self._has_reset = False
+        self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
+        self._last_info: dict[str, np.ndarray] | None = None
+        self._renderer = None
+
+    # -- helpers -------------------------------------------------------------------------------
+
+    def _masks(self, mask: np.ndarray, info: dict[str, np.ndarray]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for k in _common.INFO_KEYS:
+            out[k] = info[k]
+            out[f"_{k}"] = mask.copy()
+        return out
+
+    def _reset_rows(self, mask: np.ndarray, seeds: list[int | None] | None = None):
+        obs, info = self._core.reset(mask, seeds)
+        self._autoreset[mask] = False
+        if self._last_info is None:
+            self._last_info = {k: v.copy() for k, v in info.items()}
+        else:
+            for k in _common.INFO_KEYS:
+                self._last_info[k][mask] = info[k][mask]
+        return obs, info
+
+    # -- Gymnasium API -------------------------------------------------------------------------
+
+    def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
+        n = self.num_envs
+        int_seed = isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)
+        if seed is None:
+            seeds: list[Any] = [None] * n
+        elif int_seed:
+            seeds = [int(seed) + i for i in range(n)]
+        else:
+            try:
+                seeds = list(seed)
+            except TypeError:
+                raise _core.DTypeError(f"seed must be an int, a list of ints (or None) or None, got {seed!r}") from None
+            if len(seeds) != n:
+                raise _core.ShapeError(
+                    f"if seeds are passed as a list the length must match num_envs={n}, got length {len(seeds)}"
+                )
+        selected = np.ones(n, dtype=np.bool_)
+        if options is not None and "reset_mask" in options:
+            mask = options["reset_mask"]
+            if not isinstance(mask, np.ndarray):
+                raise _core.DTypeError(
+                    f"options['reset_mask'] must be a NumPy bool array of shape ({n},), got {type(mask).__name__}"
+                )
+            if mask.dtype != np.bool_:
+                raise _core.DTypeError(f"options['reset_mask'] must have dtype=np.bool_, got {mask.dtype}")
+            if mask.shape != (n,):
+                raise _core.ShapeError(f"options['reset_mask'] must have shape ({n},), got {mask.shape}")
+            if not mask.any():
+                raise OptionError(
+                    "options['reset_mask'] is all False: it must select at least one environment to reset"
+                )
+            selected = mask.copy()
+        if int_seed:
+            super().reset(seed=int(seed))
+        # First reset of an environment without a seed: draw one (OS entropy unless seeded).
+        chosen = list(seeds)
+        for i in range(n):
+            if selected[i] and chosen[i] is None and not self._seeded[i]:
+                chosen[i] = _common.draw_seed(self.np_random)
+        obs, info = self._reset_rows(selected, chosen)
+        self._seeded[selected] = True
+        self._has_reset = True
+        if self.render_mode == "human":
+            self.render()
+        return obs, self._masks(selected, info)
+
+    def step(self, actions):
+        if not self._has_reset:
+            raise ResetNeeded(f"{self._env_name} vector env: call reset() before step()")
+        n = self.num_envs
+        mode = self.autoreset_mode
+        all_true = np.ones(n, dtype=np.bool_)
+        if mode == AutoresetMode.NEXT_STEP:
+            ar = self._autoreset.copy()
+            if ar.any():
+                if isinstance(actions, np.ndarray) and actions.dtype.kind == "f" and actions.shape[:1] == (n,):
+                    # The environments being reset ignore their action (as SyncVectorEnv does).
+                    actions = actions.copy()
+                    actions[ar] = 0.0
+                obs, reward, terminated, truncated, info = self._core.step(actions, ~ar)
+                r_obs, r_info = self._core.reset(ar, None)
+                obs[ar] = r_obs[ar]
+                for k in _common.INFO_KEYS:
+                    info[k][ar] = r_info[k][ar]
+                reward[ar] = 0.0
+                terminated[ar] = False
+                truncated[ar] = False
+            else:
+                obs, reward, terminated, truncated, info = self._core.step(actions)
+            self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
+            self._autoreset = terminated | truncated
+            out_info = self._masks(all_true, info)
+        elif mode == AutoresetMode.SAME_STEP:
+            obs, reward, terminated, truncated, info = self._core.step(actions)
+            done = terminated | truncated
+            out_info = self._masks(all_true, info)
+            if done.any():
+                final_obs = np.full(n, None, dtype=object)
+                final_info: dict[str, Any] = {}
+                for i in np.flatnonzero(done):
+                    final_obs[i] = obs[i].copy()
+                for k in _common.INFO_KEYS:
+                    v = np.zeros_like(info[k])
+                    v[done] = info[k][done]
+                    final_info[k] = v
+                    final_info[f"_{k}"] = done.copy()
+                r_obs, r_info = self._core.reset(done, None)
+                obs[done] = r_obs[done]
+                for k in _common.INFO_KEYS:
+                    out_info[k] = info[k].copy()
+                    out_info[k][done] = r_info[k][done]
+                out_info["final_obs"] = final_obs
+                out_info["_final_obs"] = done.copy()
+                out_info["final_info"] = final_info
+                out_info["_final_info"] = done.copy()
+            self._last_info = {k: out_info[k].copy() for k in _common.INFO_KEYS}
+            self._autoreset = done
+        else:  # DISABLED
+            if self._autoreset.any():
+                idx = np.flatnonzero(self._autoreset).tolist()
+                raise ResetNeeded(
+                    f"environments {idx} have terminated or truncated: with autoreset_mode=DISABLED reset "
+                    "them first, with reset(options={'reset_mask': mask})"
+                )
+            obs, reward, terminated, truncated, info = self._core.step(actions)
+            self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
+            self._autoreset = terminated | truncated
+            out_info = self._masks(all_true, info)
+        if self.render_mode == "human":
+            self.render()
+        return obs, reward, terminated, truncated, out_info
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("You are calling render method without specifying any render mode.")
+            return None
+        if self._last_info is None:
+            raise ResetNeeded(f"{self._env_name} vector env: call reset() before render()")
+        if self._renderer is None:
+            self._renderer = _common.make_renderer(self.config)
+        if self.render_mode == "human":
+            image = self._renderer.draw(_common.frame(self.config, self._core, self._last_info, 0))
+            self._renderer.show(image)
+            return None
+        return tuple(
+            self._renderer.draw(_common.frame(self.config, self._core, self._last_info, i))
+            for i in range(self.num_envs)
+        )
+
+    def close_extras(self, **kwargs):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # -- extras --------------------------------------------------------------------------------
+
+    @property
+    def threads(self) -> int:
+        return self._core.threads
+
+    @threads.setter
+    def threads(self, value: int) -> None:
+        self._core.threads = value
+
+    @property
+    def params(self) -> dict:
+        return _config.load_params(self.config.params)
+
+    @property
+    def max_episode_steps(self) -> int:
+        return self.config.max_episode_steps
+
+    @property
+    def target_depths(self) -> np.ndarray:
+        return self._core.target_depths()
+
+    def state(self, i: int) -> np.ndarray:
+        return self._core.state(i)
+
+    def __getstate__(self):
+        d = self.__dict__.copy()
+        d["_renderer"] = None
+        return d
+
+    def __setstate__(self, d):
+        self.__dict__.update(d)
+
+
+class VBSHoverVectorEnv(_VBSVectorEnv):
+    __doc__ = "Native vector environment of VBSHover-v0 (the batched Rust core).\n\n" + (
+        "    Same dynamics, spaces, rewards and keyword arguments as :class:`vbs_gym.VBSHoverEnv`\n"
+        "    (one row per environment).\n\n    ## Arguments\n\n" + _COMMON_ARGS + "\n" + _VECTOR_ARGS
+    )
+    _vehicle = "auv"
+    _env_name = "VBSHover-v0"
+    _KWARGS = [
+        "num_envs",
+        "params",
+        "target_depth",
+        "sensor_noise",
+        "obs_mode",
+        "reward_weights",
+        "render_mode",
+        "max_episode_steps",
+        "autoreset_mode",
+        "threads",
+    ]
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        params: dict | str | None = None,
+        target_depth: float | tuple[float, float] | None = None,
+        sensor_noise: bool | None = None,
+        obs_mode: str | None = None,
+        reward_weights: dict[str, float] | None = None,
+        render_mode: str | None = None,
+        max_episode_steps: int | None = None,
+        autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+        threads: int = 1,
+        **unknown: Any,
+    ):
+        self._setup(
+            num_envs,
+            autoreset_mode,
+            threads,
+            dict(
+                params=params,
+                target_depth=target_depth,
+                sensor_noise=sensor_noise,
+                obs_mode=obs_mode,
+                reward_weights=reward_weights,
+                render_mode=render_mode,
+                max_episode_steps=max_episode_steps,
+            ),
+            unknown,
+            self._KWARGS,
+        )
+
+
+class VBSBuoyVectorEnv(_VBSVectorEnv):
+    __doc__ = "Native vector environment of VBSBuoy-v0 (the batched Rust core).\n\n" + (
+        "    Same dynamics, spaces, rewards and keyword arguments as :class:`vbs_gym.VBSBuoyEnv`\n"
+        "    (one row per environment).\n\n    ## Arguments\n\n"
+        "    * ``sea``: ``False`` (the tank test, default) or ``True`` (at sea).\n"
+        + _COMMON_ARGS
+        + "\n"
+        + _VECTOR_ARGS
+    )
+    _vehicle = "buoy"
+    _env_name = "VBSBuoy-v0"
+    _KWARGS = VBSHoverVectorEnv._KWARGS + ["sea"]
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        params: dict | str | None = None,
+        target_depth: float | tuple[float, float] | None = None,
+        sensor_noise: bool | None = None,
+        obs_mode: str | None = None,
+        reward_weights: dict[str, float] | None = None,
+        render_mode: str | None = None,
+        max_episode_steps: int | None = None,
+        autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+        threads: int = 1,
+        sea: bool = False,
+        **unknown: Any,
+    ):
+        self._setup(
+            num_envs,
+            autoreset_mode,
+            threads,
+            dict(
+                params=params,
+                target_depth=target_depth,
+                sensor_noise=sensor_noise,
+                obs_mode=obs_mode,
+                reward_weights=reward_weights,
+                render_mode=render_mode,
+                max_episode_steps=max_episode_steps,
+                sea=sea,
+            ),
+            unknown,
+            self._KWARGS,
+        )

@@ -1,0 +1,375 @@
+//! `vbs_gym._core.BatchEnv`: N environments of the core stepped together.
+
+use crate::convert;
+use crate::errors::{err, guard, lift, Kind};
+use env_core::{BatchEnv as CoreBatch, Params, StepOutput, Vehicle};
+use numpy::ndarray::Array2;
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+/// The defaults a parameter file is read over: "auv", "buoy" (tank test) or "buoy_sea".
+pub fn base_params(base: &str) -> PyResult<Params> {
+    match base {
+        "auv" => Ok(Params::auv()),
+        "buoy" => Ok(Params::buoy()),
+        "buoy_sea" => Ok(Params::buoy_sea()),
+        other => Err(err(
+            Kind::Option,
+            format!("unknown base {other:?}: use \"auv\", \"buoy\" or \"buoy_sea\""),
+        )),
+    }
+}
+
+/// Parameters from an optional (partial) JSON document over a base.
+pub fn params_from(params_json: Option<&str>, base: &str) -> PyResult<Params> {
+    let base = base_params(base)?;
+    match params_json {
+        None => Ok(base),
+        Some(json) => lift(guard(|| Params::from_json_over(&base, json))),
+    }
+}
+
+/// A batch of `num_envs` environments stepped together by the Rust core.
+///
+/// `params_json` is a whole or partial parameter document (JSON text) read over the defaults
+/// named by `base` ("auv", "buoy" or "buoy_sea"). Environment i starts on the stream of seed
+/// `seed + i`. Every method returns fresh NumPy arrays.
+#[pyclass(module = "vbs_gym._core", name = "BatchEnv")]
+pub struct BatchEnv {
+    inner: CoreBatch,
+    /// The latest observation of every environment (n x obs_dim).
+    obs: Vec<f32>,
+}
+
+impl BatchEnv {
+    fn from_core(inner: CoreBatch) -> Self {
+        let obs = vec![0.0; inner.num_envs() * inner.obs_dim()];
+        BatchEnv { inner, obs }
+    }
+
+    fn obs_array<'py>(&self, py: Python<'py>, data: Vec<f32>) -> Bound<'py, PyArray2<f32>> {
+        let shape = (self.inner.num_envs(), self.inner.obs_dim());
+        PyArray2::from_owned_array(py, Array2::from_shape_vec(shape, data).expect("obs length"))
+    }
+
+    fn per_tank<'py>(&self, py: Python<'py>, data: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
+        let shape = (self.inner.num_envs(), self.inner.tanks());
+        PyArray2::from_owned_array(py, Array2::from_shape_vec(shape, data).expect("per-tank length"))
+    }
+
+    fn index(&self, i: usize) -> PyResult<usize> {
+        if i >= self.inner.num_envs() {
+            return Err(err(
+                Kind::Option,
+                format!(
+                    "environment index {i} out of range for {} environments",
+                    self.inner.num_envs()
+                ),
+            ));
+        }
+        Ok(i)
+    }
+
+    /// Info arrays of the state right after a reset (no step: energy and reward terms 0).
+    fn reset_info<'py>(&self, py: Python<'py>, mask: &[bool]) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.inner.num_envs();
+        let tanks = self.inner.tanks();
+        let mut depth = vec![0.0; n];
+        let mut w = vec![0.0; n];
+        let mut pitch = vec![0.0; n];
+        let mut q = vec![0.0; n];
+        let mut ballast = vec![0.0; n * tanks];
+        let mut error = vec![0.0; n];
+        for i in 0..n {
+            if !mask[i] {
+                continue;
+            }
+            let s = lift(Ok(self.inner.state(i)))?;
+            let target = lift(Ok(self.inner.target_depth(i)))?;
+            (w[i], q[i], pitch[i], depth[i]) = (s[0], s[1], s[2], s[3]);
+            for t in 0..tanks {
+                ballast[i * tanks + t] = s[4 + t];
+            }
+            error[i] = s[3] - target;
+        }
+        let d = PyDict::new(py);
+        d.set_item("depth", PyArray1::from_vec(py, depth))?;
+        d.set_item("heave_velocity", PyArray1::from_vec(py, w))?;
+        d.set_item("pitch", PyArray1::from_vec(py, pitch))?;
+        d.set_item("pitch_rate", PyArray1::from_vec(py, q))?;
+        d.set_item("ballast", self.per_tank(py, ballast))?;
+        // At reset the pumps are off.
+        d.set_item("pump_flow", self.per_tank(py, vec![0.0; n * tanks]))?;
+        d.set_item("step_energy", PyArray1::from_vec(py, vec![0.0; n]))?;
+        d.set_item("depth_error", PyArray1::from_vec(py, error))?;
+        d.set_item("reward_depth", PyArray1::from_vec(py, vec![0.0; n]))?;
+        d.set_item("reward_energy", PyArray1::from_vec(py, vec![0.0; n]))?;
+        d.set_item("reward_pitch", PyArray1::from_vec(py, vec![0.0; n]))?;
+        Ok(d)
+    }
+}
+
+#[pymethods]
+impl BatchEnv {
+    #[new]
+    #[pyo3(signature = (params_json=None, *, base="auv", num_envs=1, seed=0, threads=1))]
+    fn new(
+        py: Python<'_>,
+        params_json: Option<&str>,
+        base: &str,
+        num_envs: usize,
+        seed: u64,
+        threads: usize,
+    ) -> PyResult<Self> {
+        let params = params_from(params_json, base)?;
+        let inner = lift(py.detach(|| {
+            guard(|| {
+                let mut b = CoreBatch::new(params, num_envs, seed)?;
+                b.set_threads(threads)?;
+                Ok(b)
+            })
+        }))?;
+        Ok(BatchEnv::from_core(inner))
+    }
+
+    /// Number of environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.inner.num_envs()
+    }
+
+    /// Observation length per environment (9 for the AUV, 5 for the buoy).
+    #[getter]
+    fn obs_dim(&self) -> usize {
+        self.inner.obs_dim()
+    }
+
+    /// Pumps (and tanks) per environment: 2 for the AUV, 1 for the buoy.
+    #[getter]
+    fn tanks(&self) -> usize {
+        self.inner.tanks()
+    }
+
+    /// "auv" or "buoy".
+    #[getter]
+    fn vehicle(&self) -> &'static str {
+        match self.inner.params().vehicle {
+            Vehicle::Auv => "auv",
+            Vehicle::Buoy => "buoy",
+        }
+    }
+
+    /// Worker threads used by `step` (results do not depend on it).
+    #[getter]
+    fn get_threads(&self) -> usize {
+        self.inner.threads()
+    }
+
+    #[setter]
+    fn set_threads(&mut self, threads: usize) -> PyResult<()> {
+        lift(guard(|| self.inner.set_threads(threads)))
+    }
+
+    /// The whole parameter tree in use, as JSON text.
+    #[getter]
+    fn params_json(&self) -> String {
+        self.inner.params().to_json()
+    }
+
+    /// Reset the environments selected by `mask` (a bool array or list of length num_envs;
+    /// None: all). `seeds` is None (continue each stream) or a list of num_envs ints or Nones.
+    /// Returns `(obs, info)`: the observation of every environment (rows not reset keep their
+    /// latest observation) and the reset state as info arrays.
+    #[pyo3(signature = (mask=None, seeds=None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        mask: Option<&Bound<'py, PyAny>>,
+        seeds: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
+        let n = self.inner.num_envs();
+        let mask = convert::mask(mask, n)?;
+        let seeds = convert::seeds(seeds, n)?;
+        let inner = &mut self.inner;
+        let obs = &mut self.obs;
+        lift(py.detach(|| guard(|| inner.reset(&mask, &seeds, obs))))?;
+        let info = self.reset_info(py, &mask)?;
+        Ok((self.obs_array(py, self.obs.clone()), info))
+    }
+
+    /// Step every environment by one control period. `actions`: float32/float64 array of shape
+    /// (num_envs, tanks) (or (tanks,) for one environment), or a list of floats; values outside
+    /// [-1, 1] are clipped, NaN or infinite ones raise ActionError before anything changes.
+    /// With `active` (bool array or list), only those environments advance; the others keep
+    /// their state, stream and latest observation, and get zeros in the other outputs.
+    /// Returns `(obs, reward, terminated, truncated, info)`.
+    #[pyo3(signature = (actions, active=None))]
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: &Bound<'py, PyAny>,
+        active: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let n = self.inner.num_envs();
+        let tanks = self.inner.tanks();
+        let actions = convert::actions(actions, n, tanks)?;
+        let active = match active.filter(|a| !a.is_none()) {
+            None => None,
+            Some(a) => Some(convert::active(a, n)?),
+        };
+        let mut out = StepOutput::new(&self.inner);
+        out.obs.copy_from_slice(&self.obs);
+        let inner = &mut self.inner;
+        lift(py.detach(|| guard(|| inner.step_where(&actions, active.as_deref(), out.buffers()))))?;
+        self.obs.copy_from_slice(&out.obs);
+        let StepOutput {
+            obs,
+            reward,
+            terminated,
+            truncated,
+            depth,
+            heave_velocity,
+            pitch,
+            pitch_rate,
+            ballast,
+            pump_flow,
+            step_energy,
+            depth_error,
+            reward_depth,
+            reward_energy,
+            reward_pitch,
+        } = out;
+        let info = PyDict::new(py);
+        info.set_item("depth", PyArray1::from_vec(py, depth))?;
+        info.set_item("heave_velocity", PyArray1::from_vec(py, heave_velocity))?;
+        info.set_item("pitch", PyArray1::from_vec(py, pitch))?;
+        info.set_item("pitch_rate", PyArray1::from_vec(py, pitch_rate))?;
+        info.set_item("ballast", self.per_tank(py, ballast))?;
+        info.set_item("pump_flow", self.per_tank(py, pump_flow))?;
+        info.set_item("step_energy", PyArray1::from_vec(py, step_energy))?;
+        info.set_item("depth_error", PyArray1::from_vec(py, depth_error))?;
+        info.set_item("reward_depth", PyArray1::from_vec(py, reward_depth))?;
+        info.set_item("reward_energy", PyArray1::from_vec(py, reward_energy))?;
+        info.set_item("reward_pitch", PyArray1::from_vec(py, reward_pitch))?;
+        let items: [Bound<'py, PyAny>; 5] = [
+            self.obs_array(py, obs).into_any(),
+            PyArray1::from_vec(py, reward).into_any(),
+            PyArray1::from_vec(py, terminated).into_any(),
+            PyArray1::from_vec(py, truncated).into_any(),
+            info.into_any(),
+        ];
+        PyTuple::new(py, items)
+    }
+
+    /// The latest observation of every environment (a fresh copy).
+    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        self.obs_array(py, self.obs.clone())
+    }
+
+    /// The true plant state of environment i: [w, q, theta, z, m1, m2].
+    fn state<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let i = self.index(i)?;
+        let s = lift(Ok(self.inner.state(i)))?;
+        Ok(PyArray1::from_slice(py, &s))
+    }
+
+    /// Overwrite the plant state of environment i ([w, q, theta, z, m1, m2]).
+    fn set_state(&mut self, i: usize, state: Vec<f64>) -> PyResult<()> {
+        let i = self.index(i)?;
+        let s: [f64; 6] = state.as_slice().try_into().map_err(|_| {
+            err(
+                Kind::Shape,
+                format!("state must have 6 values [w, q, theta, z, m1, m2], got {}", state.len()),
+            )
+        })?;
+        lift(guard(|| self.inner.set_state(i, s)))
+    }
+
+    /// Target depth of each environment's episode (m).
+    fn target_depths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = (0..self.inner.num_envs())
+            .map(|i| lift(Ok(self.inner.target_depth(i))))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(PyArray1::from_vec(py, v))
+    }
+
+    /// Elapsed episode time of each environment (s).
+    fn times<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = (0..self.inner.num_envs())
+            .map(|i| lift(Ok(self.inner.time(i))))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(PyArray1::from_vec(py, v))
+    }
+
+    /// Pump energy used so far in each environment's episode (J).
+    fn episode_energies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = (0..self.inner.num_envs())
+            .map(|i| lift(Ok(self.inner.episode_energy(i))))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(PyArray1::from_vec(py, v))
+    }
+
+    /// Everything needed to continue bit-identically (state, parameters, random streams and
+    /// the latest observations), as JSON text.
+    fn snapshot(&self) -> String {
+        let core = self.inner.snapshot();
+        let obs: Vec<f64> = self.obs.iter().map(|&x| x as f64).collect();
+        serde_json::json!({ "core": core, "obs": obs }).to_string()
+    }
+
+    /// Rebuild a batch from `snapshot()`.
+    #[staticmethod]
+    fn restore(py: Python<'_>, snapshot: &str) -> PyResult<Self> {
+        let value: serde_json::Value =
+            serde_json::from_str(snapshot).map_err(|e| err(Kind::Snapshot, format!("invalid snapshot: {e}")))?;
+        let core = value
+            .get("core")
+            .and_then(|v| v.as_str())
+            .ok_or_else(|| err(Kind::Snapshot, "invalid snapshot: no `core` field"))?
+            .to_string();
+        let obs: Vec<f32> = value
+            .get("obs")
+            .and_then(|v| v.as_array())
+            .ok_or_else(|| err(Kind::Snapshot, "invalid snapshot: no `obs` field"))?
+            .iter()
+            .map(|x| x.as_f64().map(|f| f as f32))
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| err(Kind::Snapshot, "invalid snapshot: `obs` must hold numbers"))?;
+        let inner = lift(py.detach(|| guard(|| CoreBatch::restore(&core))))?;
+        let mut b = BatchEnv::from_core(inner);
+        if obs.len() != b.obs.len() {
+            return Err(err(Kind::Snapshot, "invalid snapshot: `obs` length does not match"));
+        }
+        b.obs = obs;
+        Ok(b)
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let restore = slf.get_type().getattr("restore")?;
+        let snap = slf.borrow().snapshot();
+        PyTuple::new(py, [restore, PyTuple::new(py, [snap])?.into_any()])
+    }
+
+    fn __copy__(&self) -> Self {
+        BatchEnv {
+            inner: self.inner.clone(),
+            obs: self.obs.clone(),
+        }
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.__copy__()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "BatchEnv(vehicle={:?}, num_envs={}, threads={})",
+            self.vehicle(),
+            self.inner.num_envs(),
+            self.inner.threads()
+        )
+    }
+}

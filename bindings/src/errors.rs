@@ -1,0 +1,189 @@
+//! The exception tree, created once at import and raised from one mapping of
+//! [`env_core::Error`]:
+//!
+//! ```text
+//! VBSGymError(Exception)
+//! ├── ParameterError(VBSGymError, ValueError)      invalid or unknown parameter, bad file
+//! ├── ActionError(VBSGymError, ValueError)         NaN or infinite action
+//! ├── ShapeError(VBSGymError, ValueError)          wrong shape or length of an input
+//! ├── OptionError(VBSGymError, ValueError)         bad call option (threads, mask, seed, state...)
+//! ├── SnapshotError(VBSGymError, ValueError)       a pickled state that cannot be restored
+//! ├── ResetNeeded(VBSGymError, RuntimeError)       stepping an environment that must be reset
+//! ├── DTypeError(VBSGymError, TypeError)           wrong dtype (int, bool, object, complex...)
+//! └── UnknownArgumentError(VBSGymError, TypeError) unknown keyword argument
+//! ```
+
+use pyo3::exceptions::{PyException, PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
+
+macro_rules! exceptions {
+    ($($static:ident => $name:literal),* $(,)?) => {
+        $(static $static: PyOnceLock<Py<PyType>> = PyOnceLock::new();)*
+    };
+}
+
+exceptions!(
+    ROOT => "VBSGymError",
+    PARAMETER => "ParameterError",
+    ACTION => "ActionError",
+    SHAPE => "ShapeError",
+    OPTION => "OptionError",
+    SNAPSHOT => "SnapshotError",
+    RESET => "ResetNeeded",
+    DTYPE => "DTypeError",
+    ARGUMENT => "UnknownArgumentError",
+);
+
+/// Which exception to raise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Root,
+    Parameter,
+    Action,
+    Shape,
+    Option,
+    Snapshot,
+    Reset,
+    DType,
+    Argument,
+}
+
+fn cell(kind: Kind) -> &'static PyOnceLock<Py<PyType>> {
+    match kind {
+        Kind::Root => &ROOT,
+        Kind::Parameter => &PARAMETER,
+        Kind::Action => &ACTION,
+        Kind::Shape => &SHAPE,
+        Kind::Option => &OPTION,
+        Kind::Snapshot => &SNAPSHOT,
+        Kind::Reset => &RESET,
+        Kind::DType => &DTYPE,
+        Kind::Argument => &ARGUMENT,
+    }
+}
+
+const DOCS: [(Kind, &str, &str); 9] = [
+    (
+        Kind::Root,
+        "VBSGymError",
+        "Base class of every error raised by vbs_gym.",
+    ),
+    (
+        Kind::Parameter,
+        "ParameterError",
+        "A parameter is unknown, has the wrong type or breaks a rule (the message names the field).",
+    ),
+    (
+        Kind::Action,
+        "ActionError",
+        "An action is NaN or infinite (actions must be finite; values outside [-1, 1] are clipped).",
+    ),
+    (
+        Kind::Shape,
+        "ShapeError",
+        "An input array or list has the wrong shape or length.",
+    ),
+    (
+        Kind::Option,
+        "OptionError",
+        "A call option is out of range (threads, reset mask, seeds, state, environment index...).",
+    ),
+    (
+        Kind::Snapshot,
+        "SnapshotError",
+        "A saved (pickled) state cannot be restored.",
+    ),
+    (
+        Kind::Reset,
+        "ResetNeeded",
+        "An environment was stepped when it must be reset first.",
+    ),
+    (
+        Kind::DType,
+        "DTypeError",
+        "An input has the wrong dtype or element type (actions must be float32 or float64).",
+    ),
+    (
+        Kind::Argument,
+        "UnknownArgumentError",
+        "An unknown keyword argument was passed to an environment.",
+    ),
+];
+
+/// Create the classes (with `__module__ = "vbs_gym"`) and add them to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    let builtins = py.import("builtins")?;
+    let type_ = builtins.getattr("type")?;
+    for (kind, name, doc) in DOCS {
+        let bases = match kind {
+            Kind::Root => PyTuple::new(py, [py.get_type::<PyException>()])?,
+            Kind::Reset => PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?,
+            Kind::DType | Kind::Argument => PyTuple::new(py, [root(py)?, py.get_type::<PyTypeError>()])?,
+            _ => PyTuple::new(py, [root(py)?, py.get_type::<PyValueError>()])?,
+        };
+        let dict = PyDict::new(py);
+        dict.set_item("__module__", "vbs_gym")?;
+        dict.set_item("__doc__", doc)?;
+        let cls = type_.call1((name, bases, dict))?.cast_into::<PyType>()?;
+        m.add(name, &cls)?;
+        let _ = cell(kind).set(py, cls.unbind());
+    }
+    Ok(())
+}
+
+fn root(py: Python<'_>) -> PyResult<Bound<'_, PyType>> {
+    get(py, Kind::Root)
+}
+
+fn get(py: Python<'_>, kind: Kind) -> PyResult<Bound<'_, PyType>> {
+    cell(kind)
+        .get(py)
+        .map(|t| t.bind(py).clone())
+        .ok_or_else(|| PyRuntimeError::new_err("vbs_gym._core exceptions are not initialised"))
+}
+
+/// A Python exception of `kind` with `message`.
+pub fn err(kind: Kind, message: impl Into<String>) -> PyErr {
+    let message = message.into();
+    Python::attach(|py| match get(py, kind) {
+        Ok(t) => PyErr::from_type(t, message),
+        Err(e) => e,
+    })
+}
+
+/// The one mapping of the core's error to the exception tree.
+pub fn from_core(e: env_core::Error) -> PyErr {
+    use env_core::Error as E;
+    let kind = match &e {
+        E::InvalidParameter { .. } | E::ParameterFormat { .. } => Kind::Parameter,
+        E::Shape { .. } => Kind::Shape,
+        E::NonFiniteAction { .. } => Kind::Action,
+        E::InvalidOption { .. } => Kind::Option,
+        E::Snapshot(_) => Kind::Snapshot,
+    };
+    err(kind, e.to_string())
+}
+
+/// Run `f`, turning a Rust panic into a `VBSGymError` so that no panic reaches Python.
+pub fn guard<T>(f: impl FnOnce() -> env_core::Result<T>) -> Result<env_core::Result<T>, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|p| {
+        let what = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        format!("internal error in env-core ({what}); this is a bug, please report it")
+    })
+}
+
+/// Flatten the result of [`guard`] into a `PyResult`.
+pub fn lift<T>(r: Result<env_core::Result<T>, String>) -> PyResult<T> {
+    match r {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(from_core(e)),
+        Err(msg) => Err(err(Kind::Root, msg)),
+    }
+}

@@ -1,0 +1,64 @@
+//! `vbs_gym._core`: the PyO3 bindings of env-core.
+//!
+//! Thin by design: inputs are checked and converted first (shape, dtype, element type), the
+//! core then runs without the GIL (`Python::detach`), and results come back as fresh NumPy
+//! arrays. Every core error maps once to the exception tree of [`errors`]; a Rust panic is
+//! caught and raised as `VBSGymError`, never as a `PanicException`.
+
+mod baselines;
+mod batch;
+mod convert;
+mod errors;
+
+use batch::{params_from, BatchEnv};
+use errors::{guard, lift};
+use numpy::ndarray::Array2;
+use numpy::PyArray2;
+use pyo3::prelude::*;
+
+/// The whole default parameter tree of `base` ("auv", "buoy" or "buoy_sea") as JSON text.
+#[pyfunction]
+#[pyo3(signature = (base="auv"))]
+fn default_params(base: &str) -> PyResult<String> {
+    Ok(batch::base_params(base)?.to_json())
+}
+
+/// Read a whole or partial parameter document (JSON text) over the defaults of `base`,
+/// validate it and return the whole tree as JSON text.
+#[pyfunction]
+#[pyo3(signature = (params_json=None, base="auv"))]
+fn resolve_params(params_json: Option<&str>, base: &str) -> PyResult<String> {
+    Ok(params_from(params_json, base)?.to_json())
+}
+
+/// Linearisation of the AUV about neutral hover at `target_depth`: `(A, B)` with A 6x6 and
+/// B 6x2, state order [w, q, theta, z, m1, m2], inputs the two ballast rates (kg/s).
+#[pyfunction]
+#[pyo3(signature = (params_json=None, target_depth=60.0, base="auv"))]
+#[allow(clippy::type_complexity)]
+fn linearize<'py>(
+    py: Python<'py>,
+    params_json: Option<&str>,
+    target_depth: f64,
+    base: &str,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    let params = params_from(params_json, base)?;
+    let lin = lift(guard(|| env_core::linearize(&params, target_depth)))?;
+    let a = Array2::from_shape_fn((6, 6), |(i, j)| lin.a[i][j]);
+    let b = Array2::from_shape_fn((6, 2), |(i, j)| lin.b[i][j]);
+    Ok((PyArray2::from_owned_array(py, a), PyArray2::from_owned_array(py, b)))
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<BatchEnv>()?;
+    m.add_function(wrap_pyfunction!(default_params, m)?)?;
+    m.add_function(wrap_pyfunction!(resolve_params, m)?)?;
+    m.add_function(wrap_pyfunction!(linearize, m)?)?;
+    m.add("AUV_OBS_DIM", env_core::AUV_OBS_DIM)?;
+    m.add("BUOY_OBS_DIM", env_core::BUOY_OBS_DIM)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    baselines::register(m)?;
+    Ok(())
+}
