@@ -60,7 +60,9 @@ def main() -> None:
         blob = base64.b64encode(zlib.compress(a.tobytes(), 9)).decode()
         chunks = [blob[i : i + 96] for i in range(0, len(blob), 96)]
         body = "\n".join(f'        "{c}"' for c in chunks)
-        lines.append(f'    "{name}": (\n        {a.shape[0]},\n        {a.shape[1]},\n        {a.shape[2]},\n        (\n{body}\n        ),\n    ),')
+        n, h, w = a.shape
+        head = f'    "{name}": (\n        {n},\n        {h},\n        {w},\n'
+        lines.append(f"{head}        (\n{body}\n        ),\n    ),")
     lines.append("}")
     OUT.write_text("\n".join(lines) + "\n")
     print(f"wrote {OUT}")

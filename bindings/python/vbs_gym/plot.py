@@ -22,7 +22,6 @@ closed from pyplot's point of view (it never enters pyplot).
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -182,7 +181,8 @@ def record(
     if control_period is None:
         control_period = _control_period(env)
     obs, _ = env.reset(seed=seed)
-    rows: dict[str, list] = {k: [] for k in ("time", "depth", "heave_velocity", "pitch", "ballast", "pump_flow", "step_energy", "depth_error")}
+    keys = ("time", "depth", "heave_velocity", "pitch", "ballast", "pump_flow", "step_energy", "depth_error")
+    rows: dict[str, list] = {k: [] for k in keys}
     for i in range(int(steps)):
         action = policy(obs)
         obs, _, term, trunc, info = env.step(action)
