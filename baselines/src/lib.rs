@@ -12,6 +12,8 @@
 //!   [`LqgPolicy`] and the PID cascade [`PidPolicy`], behind the [`Policy`] trait.
 //! - [`sim`]: closed-loop runs on [`env_core::BatchEnv`] and the step-response metrics.
 
+pub use nalgebra;
+
 pub mod design;
 pub mod error;
 pub mod policy;

@@ -221,6 +221,13 @@ pub fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f6
     if best > 1e-8 {
         return Err(Error::Solver(format!("CARE residual {best:.3e} too large")));
     }
+    let abscissa = spectral_abscissa(&(a - &g * &x));
+    if abscissa >= 0.0 {
+        return Err(Error::Solver(format!(
+            "no stabilising solution: A - BK has an eigenvalue with real part {abscissa:.3e} \
+             ((A, B) not stabilisable or (Q, A) not detectable)"
+        )));
+    }
     Ok(x)
 }
 
@@ -281,6 +288,15 @@ pub fn dare(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f6
     }
     if best > 1e-8 {
         return Err(Error::Solver(format!("DARE residual {best:.3e} too large")));
+    }
+    let s = r + b.transpose() * &x * b;
+    let k = inverse("R + B'XB", &s)? * b.transpose() * &x * a;
+    let radius = spectral_radius(&(a - b * k));
+    if radius >= 1.0 {
+        return Err(Error::Solver(format!(
+            "no stabilising solution: A - BK has an eigenvalue of modulus {radius:.6} \
+             ((A, B) not stabilisable or (Q, A) not detectable)"
+        )));
     }
     Ok(x)
 }
@@ -447,6 +463,18 @@ mod tests {
         let (kd, xd) = dlqr(&ad, &bd, &q, &r).unwrap();
         assert!(dare_residual(&ad, &bd, &q, &r, &xd) < 1e-13);
         assert!(spectral_radius(&(&ad - &bd * &kd)) < 1.0);
+    }
+
+    #[test]
+    fn undetectable_imaginary_modes_are_refused() {
+        // An undamped oscillator that Q does not see and B cannot reach: no stabilising X.
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0]);
+        let b = DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]);
+        let q = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.0, 0.0, 1.0]));
+        let r = DMatrix::identity(1, 1);
+        assert!(care(&a, &b, &q, &r).is_err());
+        let (ad, bd) = c2d(&a, &b, 0.1).unwrap();
+        assert!(dare(&ad, &bd, &q, &r).is_err());
     }
 
     #[test]
