@@ -434,3 +434,20 @@ def test_env_human_mode_smoke(env_id, monkeypatch):
     env.close()
     assert not pygame.display.get_init()
     env.close()
+
+
+def test_vector_env_renders_one_frame_per_environment():
+    _needs_render("VBSHover-v0")
+    import gymnasium as gym
+
+    envs = gym.make_vec("VBSHover-v0", num_envs=3, render_mode="rgb_array", target_depth=(20.0, 80.0))
+    envs.reset(seed=5)
+    for _ in range(10):
+        envs.step(np.full((3, 2), 0.7, np.float32))
+    frames = envs.render()
+    envs.close()
+    assert len(frames) == 3
+    for f in frames:
+        assert f.shape == (400, 600, 3) and f.dtype == np.uint8
+    assert not np.shares_memory(frames[0], frames[1])
+    assert not np.array_equal(frames[0], frames[1])  # each its own target depth
