@@ -145,6 +145,23 @@ def test_close_up_is_to_scale_and_shows_pitch():
     assert ys[xs > cx].mean() > ys[xs < cx].mean() + 5
 
 
+@pytest.mark.parametrize("crush", [100.0, 4.0, 0.5])
+@pytest.mark.parametrize("frac", [0.0, 0.02, 0.5, 0.98, 1.0])
+def test_close_up_vehicle_and_water_agree_on_depth(crush, frac):
+    """The close-up's surface line and the hull sit where its depth scale puts them."""
+    r = Renderer("auv")
+    z = frac * crush
+    img = r.draw(auv_frame(depth=z, crush_depth=crush, pitch=0.0, target_depth=0.5 * crush))
+    ztop, _ = r._closeup_window(z, crush)
+    ys, _ = colour_rows(img, r.closeup_box)
+    centre = (ys.min() + ys.max() + 1) / 2
+    assert abs(centre - (r.cu_y0 + (z - ztop) * r.cu_k)) <= 1.0
+    if ztop < 0:  # the surface is in view: a two-pixel white line at depth 0
+        clear = (r.cu_x1 - 15, r.cu_y0, r.cu_x1 - 5, r.cu_y1)  # right of the hull, clear of the ticks
+        ys, _ = colour_rows(img, clear, np.array(render._SURFACE, np.uint8))
+        assert abs(ys.min() - (r.cu_y0 + (0 - ztop) * r.cu_k)) <= 1.0
+
+
 @pytest.mark.parametrize("vehicle", ["auv", "buoy"])
 def test_tank_fill_and_pump_arrows(vehicle):
     r = Renderer(vehicle)

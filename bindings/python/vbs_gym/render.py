@@ -206,8 +206,9 @@ def _frame_rect(img, x0, y0, x1, y1, color):
 
 
 def _hline(img, y, x0, x1, color, dash=None, alpha=1.0, width=1):
+    """Horizontal line in the pixel rows from the one containing ``y`` down."""
     H, W = img.shape[:2]
-    y = int(round(y))
+    y = math.floor(y)
     x0, x1 = max(int(round(x0)), 0), min(int(round(x1)), W)
     if y < 0 or y + width > H or x0 >= x1:
         return
@@ -704,7 +705,7 @@ class Renderer:
     def _closeup_window(self, z, crush):
         """Depth range of the close-up: centred on the vehicle, on whole pixel rows."""
         span, k = self.cu_span, self.cu_k
-        top = min(max(z - span / 2, -0.25 * span), crush - 0.75 * span)
+        top = max(min(max(z - span / 2, -0.25 * span), crush - 0.75 * span), -0.25 * span)
         top = self._strip_z0(crush) + round((top - self._strip_z0(crush)) * k) / k
         return top, top + span
 
