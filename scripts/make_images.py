@@ -5,10 +5,11 @@
 
 Needs the built package (``maturin develop --release``) and matplotlib.  It runs
 one noise-free ``VBSHover-v0`` episode to a 60 m target through the example
-pycnocline of MODEL.md section 7 (1.5 kg/m^3 across 40 +- 10 m), under the
-digital LQR of MODEL.md section 10 (the paper's eq. 38 weights, designed on
-``vbs_gym.linearize`` discretised by zero-order hold at the 1 s control period,
-K_d = dlqr(A_d, B_d, Q T, R T)), acting on the true state.  ``frame.png`` is the
+pycnocline of MODEL.md section 7 (1.5 kg/m^3 across 40 +- 10 m), under
+``vbs_gym.baselines.LQR``: the digital LQR of MODEL.md section 10 (the paper's
+eq. 38 weights on the linearisation at the target, zero-order hold at the 1 s
+control period, K_d = dlqr(A_d, B_d, Q T, R T)), on the true state
+(``obs_mode="state"``).  ``frame.png`` is the
 ``rgb_array`` render of the first step at which the pumps expel with the tanks
 back below three-quarters full (mid-dive, braking before the target);
 ``trace.png`` is ``vbs_gym.plot.episode`` of the whole episode.
@@ -22,26 +23,12 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-import scipy.linalg as sla
 
-import vbs_gym
 from vbs_gym import plot
+from vbs_gym.baselines import LQR
 
 ROOT = Path(__file__).resolve().parents[1]
 PYCNOCLINE = {"enabled": True, "density_jump": 1.5, "center_depth": 40.0, "thickness": 10.0}
-
-
-def digital_lqr(params: dict, target: float, period: float) -> np.ndarray:
-    A, B = vbs_gym.linearize(params, target_depth=target)
-    n, m = B.shape
-    M = np.zeros((n + m, n + m))
-    M[:n, :n], M[:n, n:] = A * period, B * period
-    E = sla.expm(M)
-    Ad, Bd = E[:n, :n], E[:n, n:]
-    Q = np.diag([2.0, 3.0, 1.0, 1.0, 0.9, 0.9]) * 1e3 * period
-    R = np.diag([60.0, 60.0]) * period
-    P = sla.solve_discrete_are(Ad, Bd, Q, R)
-    return np.linalg.solve(R + Bd.T @ P @ Bd, Bd.T @ P @ Ad)
 
 
 def main(argv=None) -> int:
@@ -64,20 +51,17 @@ def main(argv=None) -> int:
     u = env.unwrapped
     p = u.params
     period = float(p["timing"]["control_period"])
-    qmax = float(p["vbs"]["max_flow"])
     cap = float(p["vbs"]["tank_capacity"])
-    K = digital_lqr(params, args.target, period)
-    x_ref = np.array([0.0, 0.0, 0.0, args.target, 0.0, 0.0])
+    lqr = LQR(env)  # the digital LQR of MODEL.md section 10
 
-    def policy(_obs):
-        x = np.asarray(u.state, np.float64)[:6]
-        return np.clip(-(K @ (x - x_ref)) / qmax, -1.0, 1.0).astype(np.float32)
+    def policy(obs):
+        return np.asarray(lqr(np.asarray(obs, np.float32)[None]), np.float32)[0]
 
-    env.reset(seed=0)
+    obs, _ = env.reset(seed=0)
     rows = {k: [] for k in ("depth", "heave_velocity", "pitch", "ballast", "pump_flow", "step_energy")}
     frame = None
     for _ in range(args.steps):
-        _, _, term, trunc, info = env.step(policy(None))
+        obs, _, term, trunc, info = env.step(policy(obs))
         for k in rows:
             rows[k].append(np.asarray(info[k], np.float64))
         # mid-dive, braking: the first step at which the pumps expel with the
