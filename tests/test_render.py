@@ -254,6 +254,23 @@ def test_bad_arguments_raise():
         r.draw(f)
 
 
+@pytest.mark.parametrize("vehicle", ["auv", "buoy"])
+def test_fast_sprite_paste_matches_the_masked_path(vehicle):
+    fast, slow = Renderer(vehicle), Renderer(vehicle)
+    slow._fast_paste = False
+    f = FRAMES[vehicle]
+    n = 2 if vehicle == "auv" else 1
+    cap = f()["tank_capacity"]
+    for i in range(40):
+        kw = dict(
+            depth=f()["crush_depth"] * i / 39,
+            pitch=math.radians(10 * math.sin(i)),
+            ballast=[cap * math.sin(i / 3 + j) for j in range(n)],
+            pump_flow=[0.08 * math.cos(i / 2 + j) for j in range(n)],
+        )
+        np.testing.assert_array_equal(fast.draw(f(**kw)), slow.draw(f(**kw)), err_msg=str(kw))
+
+
 def test_draw_is_fast():
     """The issue asks for under 2 ms a frame; here a loose bound for loaded CI
     machines (the measured figure is in the report: ~1 ms)."""

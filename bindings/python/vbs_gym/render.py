@@ -331,8 +331,6 @@ class Renderer:
         render_fps: frame rate of the human-mode window.
     """
 
-    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 30}
-
     def __init__(
         self,
         vehicle: str = "auv",
@@ -359,6 +357,7 @@ class Renderer:
         self._bg: np.ndarray | None = None
         self._strip: np.ndarray | None = None
         self._sprites: dict = {}
+        self._fast_paste = True  # False: always the masked path (the tests compare the two)
         self._screen = None
         self._clock = None
         self._pygame = None
@@ -528,14 +527,24 @@ class Renderer:
         dy = (np.arange(-iy, iy + 1, dtype=np.float32) + 0.5)[:, None]
         return -ix, -iy, dx, dy
 
-    @staticmethod
-    def _finish(ox, oy, d, rgb, inside, detail, tanks, ports):
+    def _finish(self, ox, oy, d, rgb, inside, detail, tanks, ports):
         rim = ((d > -0.5) & ~inside) if detail else np.zeros_like(inside)
         alpha = np.clip(d + 0.5, 0.0, 1.0)[:, :, None].astype(np.float32)
-        return dict(
-            ox=ox, oy=oy, opaque=inside, opaque3=inside[:, :, None], rgb=rgb, rim=rim, has_rim=bool(rim.any()),
-            alpha=alpha, tanks=tanks, ports=ports,
-        )
+        # flat pixel indices (row * image width + column, from the sprite's
+        # corner) for the fast path: a sprite wholly inside its panel is pasted
+        # with three integer-indexed stores instead of masked copies
+        W = self.width
+        lin = np.arange(inside.shape[0])[:, None] * W + np.arange(inside.shape[1])[None, :]
+        fast_tanks = []
+        for interior, rows, lo, hi in tanks:
+            m = interior[:, :, 0]
+            fast_tanks.append((lin[m], np.nonzero(m)[0], rows, lo, hi))  # row-major: rows ascending
+        return {
+            "ox": ox, "oy": oy, "opaque": inside, "opaque3": inside[:, :, None], "rgb": rgb, "rim": rim,
+            "has_rim": bool(rim.any()), "alpha": alpha, "tanks": tanks, "ports": ports,
+            "op_idx": lin[inside], "op_rgb": rgb[inside], "rim_idx": lin[rim], "rim_a": alpha[rim],
+            "fast_tanks": fast_tanks,
+        }
 
     def _auv_sprite(self, k, theta, min_r, min_half, detail):
         c, s = math.cos(theta), math.sin(theta)
@@ -603,6 +612,22 @@ class Renderer:
         x0, y0 = icx + sp["ox"], icy + sp["oy"]
         cx0, cy0, cx1, cy1 = max(x0, bx0), max(y0, by0), min(x0 + w, bx1), min(y0 + h, by1)
         if cx0 >= cx1 or cy0 >= cy1:
+            return
+        inside_box = (cx0, cy0, cx1, cy1) == (x0, y0, x0 + w, y0 + h)
+        if self._fast_paste and inside_box and img.flags.c_contiguous and img.shape[1] == self.width:
+            flat = img.reshape(-1, 3)
+            base = y0 * self.width + x0
+            if sp["has_rim"]:
+                idx = sp["rim_idx"] + base
+                px = flat[idx].astype(np.float32)
+                flat[idx] = (px + (_EDGE_F - px) * sp["rim_a"]).astype(np.uint8)
+            flat[sp["op_idx"] + base] = sp["op_rgb"]
+            for (t_idx, t_rows, rows, lo, hi), f in zip(sp["fast_tanks"], fill):
+                level = hi - (hi - lo) * float(f)
+                first = int(np.searchsorted(t_rows, int(np.searchsorted(rows, level))))
+                flat[t_idx[first:] + base] = _WATER_U8
+            for (px_, py_), q in zip(sp["ports"], flow):
+                self._pump_arrow(img, icx + px_, icy + py_, float(q), max_flow, box)
             return
         sl = (slice(cy0 - y0, cy1 - y0), slice(cx0 - x0, cx1 - x0))
         reg = img[cy0:cy1, cx0:cx1]
