@@ -372,8 +372,12 @@ pub struct PidGains {
     pub depth_ki: f64,
     /// kg per m/s of heave velocity (derivative on the measured velocity).
     pub depth_kd: f64,
-    /// The depth integral runs only within this band of the target (m): conditional integration.
+    /// The depth integral runs only within this band of the target (m), or when the heave
+    /// speed is below `depth_integral_speed` (held off target by a disturbance): conditional
+    /// integration, so that the dive itself does not wind it up.
     pub depth_integral_band: f64,
+    /// Heave speed (m/s) below which the depth integral runs anywhere.
+    pub depth_integral_speed: f64,
     /// Largest magnitude of the integral term (kg).
     pub depth_integral_limit: f64,
     /// Largest magnitude of the ballast-sum setpoint (kg).
@@ -403,7 +407,8 @@ impl Default for PidGains {
             depth_ki: 0.002,
             depth_kd: 12.0,
             depth_integral_band: 3.0,
-            depth_integral_limit: 1.0,
+            depth_integral_speed: 0.01,
+            depth_integral_limit: 2.5,
             sum_limit: 3.0,
             pitch_kp: 0.2,
             pitch_ki: 0.02,
@@ -424,6 +429,7 @@ impl PidGains {
             ("depth_ki", self.depth_ki),
             ("depth_kd", self.depth_kd),
             ("depth_integral_band", self.depth_integral_band),
+            ("depth_integral_speed", self.depth_integral_speed),
             ("depth_integral_limit", self.depth_integral_limit),
             ("sum_limit", self.sum_limit),
             ("pitch_kp", self.pitch_kp),
@@ -535,7 +541,8 @@ impl Policy for PidPolicy {
             // Integrate e only near the target and not while saturated in the direction that
             // integrating would push further (the integral enters with a minus sign).
             let pushes_further = (sum_raw >= g.sum_limit && e < 0.0) || (sum_raw <= -g.sum_limit && e > 0.0);
-            if e.abs() <= g.depth_integral_band && !pushes_further && g.depth_ki > 0.0 {
+            let near = e.abs() <= g.depth_integral_band || w.abs() <= g.depth_integral_speed;
+            if near && !pushes_further && g.depth_ki > 0.0 {
                 let lim = g.depth_integral_limit / g.depth_ki;
                 st.depth_integral = (st.depth_integral + e * dt).clamp(-lim, lim);
             }

@@ -237,11 +237,12 @@ fn lqr_design<'py>(
     design_dict(py, &d)
 }
 
-const PID_KEYS: [&str; 14] = [
+const PID_KEYS: [&str; 15] = [
     "depth_kp",
     "depth_ki",
     "depth_kd",
     "depth_integral_band",
+    "depth_integral_speed",
     "depth_integral_limit",
     "sum_limit",
     "pitch_kp",
@@ -254,12 +255,13 @@ const PID_KEYS: [&str; 14] = [
     "filter_time",
 ];
 
-fn pid_fields(g: &mut PidGains) -> [&mut f64; 14] {
+fn pid_fields(g: &mut PidGains) -> [&mut f64; 15] {
     [
         &mut g.depth_kp,
         &mut g.depth_ki,
         &mut g.depth_kd,
         &mut g.depth_integral_band,
+        &mut g.depth_integral_speed,
         &mut g.depth_integral_limit,
         &mut g.sum_limit,
         &mut g.pitch_kp,

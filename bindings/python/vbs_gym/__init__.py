@@ -38,6 +38,7 @@ from ._core import (
     VBSGymError,
 )
 from .envs import VBSBuoyEnv, VBSHoverEnv
+from .evaluation import evaluate
 from .vector import VBSBuoyVectorEnv, VBSHoverVectorEnv
 
 __version__ = _core.__version__
@@ -49,6 +50,7 @@ __all__ = [
     "VBSBuoyVectorEnv",
     "default_params",
     "linearize",
+    "evaluate",
     "VBSGymError",
     "ParameterError",
     "ActionError",

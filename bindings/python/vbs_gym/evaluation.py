@@ -1,0 +1,551 @@
+"""Policy benchmark: run policies on a scenario suite through the native batch and measure.
+
+    import vbs_gym
+    result = vbs_gym.evaluate(["lqr", "lqg", "pid"], episodes=32)
+    print(result.table())
+    result.to_json("eval.json"); result.to_csv("eval.csv")
+
+A policy is ``"lqr"``, ``"lqg"`` or ``"pid"`` (the baselines), a Stable-Baselines3 ``.zip``
+(optionally with VecNormalize statistics: ``"model.zip"`` plus ``vecnormalize="stats.pkl"``,
+or the spec ``"model.zip@stats.pkl"``), a torchrl/PyTorch module file (``.pt``/``.pth``: a
+``torch.save``d module or a TorchScript file, called on a float32 observation tensor), an
+importable ``"module:function"`` (called on the (n, 9) observation batch, returning (n, 2)
+actions; if it returns a factory-made object with ``reset``, that is used per environment), or
+any Python callable.
+
+Every episode starts at the surface and runs to the horizon (``max_episode_steps``, the
+episode's ``max_time`` by default). Metrics, per policy and scenario (means over episodes):
+
+- ``depth_rmse_m``: RMS of the true depth error after the first arrival within 1 m of the target;
+- ``overshoot_m``: how far the vehicle went beyond the target (m, >= 0);
+- ``settling_time_s``: time after which the depth stays within 0.5 m of the target (episodes
+  that never settle count as the horizon);
+- ``energy_wh``: pump energy;
+- ``mean_abs_pitch_deg``;
+- ``success_rate``: fraction of episodes not terminated and within 1 m of the target at the end;
+- ``mean_return``: the env's reward summed over the episode.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from . import _core
+from ._core import OptionError
+
+METRICS = (
+    "depth_rmse_m",
+    "overshoot_m",
+    "settling_time_s",
+    "energy_wh",
+    "mean_abs_pitch_deg",
+    "success_rate",
+    "mean_return",
+)
+
+#: The scenario suite: name -> (description, environment keyword arguments).
+SCENARIOS: dict[str, tuple[str, dict[str, Any]]] = {
+    "nominal": ("default parameters, sensor noise on, 60 m target", {}),
+    "noise_free": ("default parameters, exact sensors", {"sensor_noise": False}),
+    "pycnocline": (
+        "density layer at 40 m (+1.5 kg/m^3 over 10 m)",
+        {"params": {"water": {"pycnocline": {"enabled": True}}}},
+    ),
+    "internal_wave": (
+        "vertical current 0.02-0.05 m/s, period 300-900 s",
+        {"params": {"water": {"current": {"enabled": True}}}},
+    ),
+    "payload_release": (
+        "0.5-2 kg released at 200-1000 s",
+        {"params": {"water": {"payload": {"enabled": True}}}},
+    ),
+    "randomized": (
+        "domain randomisation: drag, z_G, trim mass, density, noise level",
+        {"params": {"randomization": {"enabled": True}}},
+    ),
+    "targets_10_60": ("target depth drawn in [10, 60] m", {"target_depth": (10.0, 60.0)}),
+}
+
+BASELINES = ("lqr", "lqg", "pid")
+
+
+# ---------------------------------------------------------------------------------------------
+# Policies
+
+
+class _Adapter:
+    """A batched policy: ``act(obs) -> actions``, ``reset(mask)``."""
+
+    def __init__(self, name: str, act: Callable[[np.ndarray], Any], reset: Callable[[np.ndarray], None] | None = None):
+        self.name = name
+        self._act = act
+        self._reset = reset
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        a = np.asarray(self._act(obs), dtype=np.float64)
+        return a.reshape(obs.shape[0], -1)
+
+    def reset(self, mask: np.ndarray) -> None:
+        if self._reset is not None and mask.any():
+            self._reset(mask)
+
+
+def _baseline_factory(kind: str) -> Callable[[Any], _Adapter]:
+    def make(envs: Any) -> _Adapter:
+        from .baselines import make as make_baseline
+
+        pol = make_baseline(kind, envs)
+        return _Adapter(kind, pol, pol.reset)
+
+    return make
+
+
+def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], _Adapter]:
+    import pickle
+    import zipfile
+
+    def load_model():
+        import stable_baselines3 as sb3
+
+        hint = None
+        try:
+            with zipfile.ZipFile(path) as z:
+                data = json.loads(z.read("data").decode())
+            hint = json.dumps(data.get("policy_class", ""))
+        except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+            pass
+        algos = [sb3.PPO, sb3.SAC, sb3.TD3, sb3.A2C, sb3.DDPG]
+        if hint:
+            # The policy class path names the algorithm's module (e.g. sac.policies).
+            algos.sort(key=lambda c: c.__name__.lower() not in hint.lower())
+        errors = []
+        for algo in algos:
+            try:
+                return algo.load(path, device="cpu")
+            except Exception as e:  # noqa: BLE001 - try the next algorithm
+                errors.append(f"{algo.__name__}: {e}")
+        raise OptionError(f"cannot load {path!r} as a Stable-Baselines3 model ({'; '.join(errors)})")
+
+    stats = None
+    if vecnormalize:
+        with open(vecnormalize, "rb") as f:
+            stats = pickle.load(f)
+
+    def make(envs: Any) -> _Adapter:
+        model = load_model()
+        rms = getattr(stats, "obs_rms", None) if stats is not None and getattr(stats, "norm_obs", True) else None
+
+        def act(obs: np.ndarray) -> np.ndarray:
+            x = obs.astype(np.float32)
+            if rms is not None:
+                x = np.clip(
+                    (x - rms.mean) / np.sqrt(rms.var + getattr(stats, "epsilon", 1e-8)),
+                    -getattr(stats, "clip_obs", 10.0),
+                    getattr(stats, "clip_obs", 10.0),
+                ).astype(np.float32)
+            a, _ = model.predict(x, deterministic=True)
+            return np.clip(a, -1.0, 1.0)
+
+        return _Adapter(os.path.basename(path), act)
+
+    return make
+
+
+def _torch_factory(path: str) -> Callable[[Any], _Adapter]:
+    def make(envs: Any) -> _Adapter:
+        import torch
+
+        import warnings
+
+        try:
+            module = torch.load(path, map_location="cpu", weights_only=False)
+        except Exception:  # noqa: BLE001 - not a pickled module: TorchScript
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", FutureWarning)
+                module = torch.jit.load(path, map_location="cpu")
+        if hasattr(module, "eval"):
+            module.eval()
+        in_keys = getattr(module, "in_keys", None)
+
+        def act(obs: np.ndarray) -> np.ndarray:
+            x = torch.as_tensor(obs, dtype=torch.float32)
+            with torch.no_grad():
+                if in_keys:  # a TensorDictModule (torchrl)
+                    from tensordict import TensorDict
+
+                    td = TensorDict({in_keys[0]: x}, batch_size=[x.shape[0]])
+                    out = module(td)
+                    y = out.get("action")
+                else:
+                    y = module(x)
+                    if isinstance(y, (tuple, list)):
+                        y = y[0]
+            return np.clip(y.detach().cpu().numpy(), -1.0, 1.0)
+
+        return _Adapter(os.path.basename(path), act)
+
+    return make
+
+
+def _callable_factory(fn: Any, name: str) -> Callable[[Any], _Adapter]:
+    def make(envs: Any) -> _Adapter:
+        obj = fn
+        # A class or factory taking the env gives a policy object; a plain function acts.
+        if isinstance(fn, type):
+            obj = fn(envs)
+        reset = getattr(obj, "reset", None)
+        act = obj.act if hasattr(obj, "act") and not callable(obj) else obj
+        return _Adapter(name, act, (lambda m: reset(m)) if callable(reset) else None)
+
+    return make
+
+
+def policy_factory(spec: Any, vecnormalize: str | None = None) -> tuple[str, Callable[[Any], _Adapter]]:
+    """(display name, factory) of a policy spec (see the module docstring)."""
+    if callable(spec) and not isinstance(spec, str):
+        return getattr(spec, "__name__", type(spec).__name__), _callable_factory(spec, "callable")
+    if not isinstance(spec, str):
+        raise OptionError(f"a policy is a name, a path, 'module:function' or a callable, got {type(spec).__name__}")
+    if spec.lower() in BASELINES:
+        return spec.lower(), _baseline_factory(spec.lower())
+    path, _, stats = spec.partition("@")
+    if path.endswith(".zip"):
+        if not os.path.exists(path):
+            raise OptionError(f"no such SB3 model file: {path!r}")
+        return os.path.basename(path), _sb3_factory(path, stats or vecnormalize)
+    if path.endswith((".pt", ".pth")):
+        if not os.path.exists(path):
+            raise OptionError(f"no such torch module file: {path!r}")
+        return os.path.basename(path), _torch_factory(path)
+    if ":" in spec:
+        mod, _, attr = spec.partition(":")
+        try:
+            fn = getattr(importlib.import_module(mod), attr)
+        except (ImportError, AttributeError) as e:
+            raise OptionError(f"cannot import the policy {spec!r}: {e}") from e
+        return spec, _callable_factory(fn, spec)
+    raise OptionError(
+        f"unknown policy {spec!r}: use lqr, lqg, pid, an SB3 .zip, a torch .pt file or 'module:function'"
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# Running
+
+
+def _merge(a: dict, b: Mapping) -> dict:
+    out = dict(a)
+    for k, v in b.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = _merge(dict(out[k]), v)
+        else:
+            out[k] = v
+    return out
+
+
+def scenario_kwargs(name: str, base: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The environment keyword arguments of a scenario, over ``base`` (e.g. ``{"params": ...}``)."""
+    if name not in SCENARIOS:
+        raise OptionError(f"unknown scenario {name!r}: the suite is {', '.join(SCENARIOS)}")
+    kw = dict(base or {})
+    extra = SCENARIOS[name][1]
+    for k, v in extra.items():
+        if k == "params":
+            from ._config import load_params
+
+            kw["params"] = _merge(load_params(kw.get("params")), v)
+        else:
+            kw[k] = v
+    return kw
+
+
+@dataclass
+class Traces:
+    """True-state traces of a run: arrays (steps, episodes)."""
+
+    time: np.ndarray
+    depth: np.ndarray
+    target: np.ndarray
+    pitch: np.ndarray
+    ballast: np.ndarray  # (steps, episodes, 2)
+    energy: np.ndarray
+    live: np.ndarray
+
+
+def run_policy(
+    factory: Callable[[Any], _Adapter],
+    env_kwargs: Mapping[str, Any],
+    episodes: int,
+    seed: int,
+    max_episode_steps: int | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[dict[str, Any], Traces]:
+    """Run ``episodes`` episodes at once through the native vector env; metrics and traces."""
+    kw = dict(env_kwargs)
+    if max_episode_steps is not None:
+        kw["max_episode_steps"] = int(max_episode_steps)
+    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=episodes, **kw)
+    try:
+        policy = factory(envs)
+        steps = envs.max_episode_steps
+        period = envs.config.control_period
+        obs, info = envs.reset(seed=seed)
+        target = np.asarray(envs.target_depths, dtype=float).copy()
+        policy.reset(np.ones(episodes, dtype=bool))
+        depth = np.full((steps, episodes), np.nan)
+        pitch = np.full((steps, episodes), np.nan)
+        ballast = np.full((steps, episodes, 2), np.nan)
+        energy = np.zeros((steps, episodes))
+        live_hist = np.zeros((steps, episodes), dtype=bool)
+        ret = np.zeros(episodes)
+        live = np.ones(episodes, dtype=bool)
+        terminated_any = np.zeros(episodes, dtype=bool)
+        for k in range(steps):
+            actions = policy.act(obs).astype(np.float32)
+            obs, reward, term, trunc, info = envs.step(actions)
+            live_hist[k] = live
+            depth[k, live] = info["depth"][live]
+            pitch[k, live] = info["pitch"][live]
+            ballast[k, live] = info["ballast"][live]
+            energy[k, live] = info["step_energy"][live]
+            ret[live] += reward[live]
+            terminated_any |= live & term
+            live &= ~(term | trunc)
+            if progress is not None:
+                progress(1)
+            if not live.any():
+                break
+    finally:
+        envs.close()
+    t = (np.arange(steps) + 1) * period
+    tr = Traces(t, depth, target, pitch, ballast, energy, live_hist)
+    return episode_metrics(tr, ret, terminated_any), tr
+
+
+def episode_metrics(tr: Traces, returns: np.ndarray, terminated: np.ndarray) -> dict[str, Any]:
+    """Per-episode metrics (arrays over episodes) from traces."""
+    steps, n = tr.depth.shape
+    period = tr.time[0]
+    err = tr.depth - tr.target[None, :]
+    rmse = np.full(n, np.nan)
+    settle = np.full(n, np.nan)
+    over = np.zeros(n)
+    final_ok = np.zeros(n, dtype=bool)
+    for i in range(n):
+        e = err[tr.live[:, i], i]
+        if e.size == 0:
+            continue
+        arrived = np.flatnonzero(np.abs(e) <= 1.0)
+        if arrived.size:
+            rmse[i] = float(np.sqrt(np.mean(e[arrived[0] :] ** 2)))
+        outside = np.flatnonzero(np.abs(e) > 0.5)
+        if outside.size == 0:
+            settle[i] = 0.0
+        elif outside[-1] + 1 < e.size:
+            settle[i] = float((outside[-1] + 1) * period + period)
+        else:
+            settle[i] = float(steps * period)  # never settled: the horizon
+        over[i] = max(0.0, float(np.max(e)))
+        final_ok[i] = abs(e[-1]) <= 1.0
+    return {
+        "depth_rmse_m": rmse,
+        "overshoot_m": over,
+        "settling_time_s": settle,
+        "energy_wh": np.nansum(tr.energy, axis=0) / 3600.0,
+        "mean_abs_pitch_deg": np.degrees(np.nanmean(np.abs(tr.pitch), axis=0)),
+        "success_rate": (final_ok & ~terminated).astype(float),
+        "mean_return": returns,
+    }
+
+
+def _clean(x: float) -> float | None:
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+@dataclass
+class EvalResult:
+    """Rows (one per policy and scenario) of mean metrics, and the run's settings."""
+
+    rows: list[dict[str, Any]]
+    settings: dict[str, Any]
+    traces: dict[tuple[str, str], Traces] = field(default_factory=dict, repr=False)
+
+    def table(self) -> str:
+        cols = ("policy", "scenario") + METRICS
+        heads = ("policy", "scenario", "rmse_m", "over_m", "settle_s", "energy_Wh", "pitch_deg", "success", "return")
+        data = []
+        for r in self.rows:
+            cells = [str(r["policy"]), str(r["scenario"])]
+            for m in METRICS:
+                v = r[m]
+                cells.append("-" if v is None else (f"{v:.2f}" if m != "depth_rmse_m" else f"{v:.3f}"))
+            data.append(cells)
+        widths = [max(len(h), *(len(d[j]) for d in data)) if data else len(h) for j, h in enumerate(heads)]
+        lines = ["  ".join(h.ljust(w) if j < 2 else h.rjust(w) for j, (h, w) in enumerate(zip(heads, widths)))]
+        lines.append("  ".join("-" * w for w in widths))
+        for d in data:
+            lines.append("  ".join(c.ljust(w) if j < 2 else c.rjust(w) for j, (c, w) in enumerate(zip(d, widths))))
+        del cols
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"settings": self.settings, "metrics": list(METRICS), "results": self.rows}
+
+    def to_json(self, path: str | os.PathLike) -> None:
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(self.to_dict(), f, indent=2)
+            f.write("\n")
+
+    def to_csv(self, path: str | os.PathLike) -> None:
+        with open(path, "w", encoding="utf-8", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["policy", "scenario", "episodes", *METRICS])
+            for r in self.rows:
+                w.writerow([r["policy"], r["scenario"], r["episodes"], *("" if r[m] is None else r[m] for m in METRICS)])
+
+    def plot(self, directory: str | os.PathLike) -> list[str]:
+        """Depth and pitch traces (episode 0 of each policy) per scenario, as PNG files."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        os.makedirs(directory, exist_ok=True)
+        written = []
+        scenarios = sorted({s for _, s in self.traces}, key=list(SCENARIOS).index)
+        for s in scenarios:
+            fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+            for (p, s2), tr in self.traces.items():
+                if s2 != s:
+                    continue
+                live = tr.live[:, 0]
+                ax1.plot(tr.time[live], tr.depth[live, 0], label=p)
+                ax2.plot(tr.time[live], np.degrees(tr.pitch[live, 0]), label=p)
+                ax1.axhline(tr.target[0], color="k", lw=0.6, ls="--")
+            ax1.invert_yaxis()
+            ax1.set_ylabel("depth (m)")
+            ax1.legend(loc="best")
+            ax1.set_title(f"{s}: {SCENARIOS[s][0]} (episode 0)")
+            ax2.set_ylabel("pitch (deg)")
+            ax2.set_xlabel("time (s)")
+            fig.tight_layout()
+            path = os.path.join(os.fspath(directory), f"trace_{s}.png")
+            fig.savefig(path, dpi=100)
+            plt.close(fig)
+            written.append(path)
+        return written
+
+
+class _Progress:
+    def __init__(self, total: int, enabled: bool):
+        self.bar = None
+        self.enabled = enabled
+        if enabled:
+            try:
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=total, unit="step", desc="eval", file=sys.stderr, leave=False)
+            except ImportError:
+                self.bar = None
+
+    def __call__(self, k: int) -> None:
+        if self.bar is not None:
+            self.bar.update(k)
+
+    def describe(self, text: str) -> None:
+        if self.bar is not None:
+            self.bar.set_description(text)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def evaluate(
+    policies: Sequence[Any] | Any = BASELINES,
+    scenarios: Sequence[str] | None = None,
+    *,
+    episodes: int = 32,
+    seed: int = 0,
+    max_episode_steps: int | None = None,
+    env_kwargs: Mapping[str, Any] | None = None,
+    vecnormalize: str | None = None,
+    progress: bool | None = None,
+    keep_traces: bool = False,
+    plots: str | os.PathLike | None = None,
+) -> EvalResult:
+    """Run each policy on each scenario (``episodes`` episodes at once, seeds ``seed + i``,
+    the same for every policy) and return the mean metrics (see the module docstring).
+
+    ``policies``: specs (``"lqr"``, ``"lqg"``, ``"pid"``, an SB3 ``.zip``, a torch ``.pt``,
+    ``"module:function"``) or callables. ``scenarios``: names from :data:`SCENARIOS` (all by
+    default). ``env_kwargs``: keyword arguments every scenario starts from. ``progress``: a
+    progress bar on stderr (default: when stderr is a terminal). ``plots``: a directory for
+    trace plots.
+    """
+    if isinstance(policies, (str, bytes)) or callable(policies):
+        policies = [policies]
+    specs = [policy_factory(p, vecnormalize) for p in policies]
+    names = [n for n, _ in specs]
+    if len(set(names)) != len(names):
+        names = [f"{n}#{i}" for i, n in enumerate(names)]
+    scen = list(SCENARIOS) if scenarios is None else list(scenarios)
+    for s in scen:
+        if s not in SCENARIOS:
+            raise OptionError(f"unknown scenario {s!r}: the suite is {', '.join(SCENARIOS)}")
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+        raise OptionError(f"episodes must be a positive int, got {episodes!r}")
+    if progress is None:
+        progress = sys.stderr.isatty()
+    # Steps per run, for the progress bar.
+    probe = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1, **scenario_kwargs(scen[0], env_kwargs),
+                         **({} if max_episode_steps is None else {"max_episode_steps": int(max_episode_steps)}))
+    steps = probe.max_episode_steps
+    probe.close()
+    bar = _Progress(steps * len(scen) * len(specs), bool(progress))
+    rows: list[dict[str, Any]] = []
+    traces: dict[tuple[str, str], Traces] = {}
+    t0 = time.perf_counter()
+    try:
+        for s in scen:
+            kw = scenario_kwargs(s, env_kwargs)
+            for name, (_, factory) in zip(names, specs):
+                bar.describe(f"{name} / {s}")
+                t1 = time.perf_counter()
+                per_ep, tr = run_policy(factory, kw, episodes, seed, max_episode_steps, bar)
+                row: dict[str, Any] = {"policy": name, "scenario": s, "episodes": episodes}
+                for m in METRICS:
+                    v = per_ep[m]
+                    row[m] = _clean(float(np.nanmean(v))) if np.isfinite(v).any() else None
+                row["arrived_rate"] = float(np.mean(np.isfinite(per_ep["depth_rmse_m"])))
+                row["wall_s"] = round(time.perf_counter() - t1, 3)
+                rows.append(row)
+                if keep_traces or plots is not None:
+                    traces[(name, s)] = tr
+    finally:
+        bar.close()
+    settings = {
+        "policies": names,
+        "scenarios": {s: SCENARIOS[s][0] for s in scen},
+        "episodes": episodes,
+        "seed": seed,
+        "max_episode_steps": steps,
+        "wall_s": round(time.perf_counter() - t0, 3),
+        "vbs_gym": _core.__version__,
+    }
+    result = EvalResult(rows, settings, traces)
+    if plots is not None:
+        result.plot(plots)
+    return result

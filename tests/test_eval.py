@@ -1,0 +1,124 @@
+"""vbs_gym.evaluate and the `vbs-gym eval` command (short horizons, few episodes)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import textwrap
+
+import numpy as np
+import pytest
+
+import vbs_gym
+from vbs_gym.cli import main
+from vbs_gym.evaluation import METRICS, SCENARIOS, evaluate
+
+ISSUE_METRICS = {
+    "depth_rmse_m",
+    "overshoot_m",
+    "settling_time_s",
+    "energy_wh",
+    "mean_abs_pitch_deg",
+    "success_rate",
+    "mean_return",
+}
+
+
+def test_suite_has_the_issues_scenarios_and_metrics():
+    assert set(METRICS) == ISSUE_METRICS
+    assert set(SCENARIOS) == {
+        "nominal",
+        "noise_free",
+        "pycnocline",
+        "internal_wave",
+        "payload_release",
+        "randomized",
+        "targets_10_60",
+    }
+
+
+def test_evaluate_baselines_short(tmp_path):
+    r = vbs_gym.evaluate(["lqr", "lqg", "pid"], ["noise_free", "targets_10_60"], episodes=2, max_episode_steps=400)
+    assert len(r.rows) == 6
+    for row in r.rows:
+        assert ISSUE_METRICS <= set(row)
+        assert row["episodes"] == 2
+        assert 0.0 <= row["success_rate"] <= 1.0
+    nf = {row["policy"]: row for row in r.rows if row["scenario"] == "noise_free"}
+    # Noise-free the LQG's filter reproduces the LQR (the sensors are exact).
+    assert nf["lqr"]["overshoot_m"] == pytest.approx(nf["lqg"]["overshoot_m"], abs=1e-3)
+    assert nf["lqr"]["overshoot_m"] < 3.0
+    r.to_json(tmp_path / "e.json")
+    r.to_csv(tmp_path / "e.csv")
+    doc = json.loads((tmp_path / "e.json").read_text())
+    assert ISSUE_METRICS <= set(doc["results"][0])
+    rows = list(csv.DictReader(open(tmp_path / "e.csv")))
+    assert len(rows) == 6 and ISSUE_METRICS <= set(rows[0])
+    assert "lqr" in r.table()
+
+
+def test_callables_and_module_functions(tmp_path, monkeypatch):
+    (tmp_path / "my_policy.py").write_text(
+        textwrap.dedent(
+            """
+            import numpy as np
+            def flood(obs):
+                return np.ones((len(obs), 2))
+            """
+        )
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    r = evaluate(["my_policy:flood", lambda obs: np.zeros((len(obs), 2))], ["noise_free"], episodes=1, max_episode_steps=50)
+    flood, idle = r.rows
+    assert flood["energy_wh"] > 0 and idle["energy_wh"] == 0
+    with pytest.raises(vbs_gym.OptionError):
+        evaluate(["no_such_module_xyz:f"], ["noise_free"], episodes=1, max_episode_steps=5)
+    with pytest.raises(vbs_gym.OptionError):
+        evaluate(["lqr"], ["no_such_scenario"], episodes=1)
+
+
+def test_sb3_zip_with_vecnormalize_and_torch_module(tmp_path):
+    torch = pytest.importorskip("torch")
+    sb3 = pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from vbs_gym.sb3 import VBSVecEnv
+
+    venv = VecNormalize(VBSVecEnv(2))
+    model = sb3.PPO("MlpPolicy", venv, n_steps=8, batch_size=8, seed=0, device="cpu")
+    model.save(tmp_path / "m.zip")
+    venv.save(str(tmp_path / "vn.pkl"))
+    net = torch.nn.Sequential(torch.nn.Linear(9, 2), torch.nn.Tanh())
+    torch.save(net, tmp_path / "net.pt")
+    r = evaluate(
+        [f"{tmp_path / 'm.zip'}@{tmp_path / 'vn.pkl'}", str(tmp_path / "net.pt")],
+        ["noise_free"],
+        episodes=2,
+        max_episode_steps=20,
+    )
+    assert [row["policy"] for row in r.rows] == ["m.zip", "net.pt"]
+
+
+def test_cli_eval_writes_json_and_csv(tmp_path, capsys):
+    j, c = tmp_path / "out.json", tmp_path / "out.csv"
+    code = main(
+        [
+            "eval",
+            "--policy", "lqr",
+            "--policy", "pid",
+            "--scenario", "noise_free",
+            "--episodes", "2",
+            "--max-episode-steps", "60",
+            "--json", str(j),
+            "--csv", str(c),
+            "--plots", str(tmp_path / "plots"),
+            "--no-progress",
+        ]
+    )  # fmt: skip
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "noise_free" in out and "lqr" in out
+    doc = json.loads(j.read_text())
+    assert {r["policy"] for r in doc["results"]} == {"lqr", "pid"}
+    assert (tmp_path / "plots" / "trace_noise_free.png").exists()
+    assert main(["eval", "--policy", "nope", "--episodes", "1", "--no-progress"]) == 2
