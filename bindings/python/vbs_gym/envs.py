@@ -78,7 +78,6 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def render(self):
         if self.render_mode is None:
-            assert self.spec is None or self.spec.id is not None
             gym.logger.warn(
                 "You are calling render method without specifying any render mode. "
                 f'You can specify the render_mode at initialization, e.g. gym.make("{self._env_name}", '
