@@ -5,7 +5,10 @@ use env_core::{BatchEnv, Params, StepOutput};
 use std::time::Instant;
 
 fn main() {
-    let args: Vec<usize> = std::env::args().skip(1).map(|a| a.parse().expect("integer arguments")).collect();
+    let args: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().expect("integer arguments"))
+        .collect();
     let n = args.first().copied().unwrap_or(4096);
     let steps = args.get(1).copied().unwrap_or(200);
     let threads = args.get(2).copied().unwrap_or(1);
@@ -20,5 +23,8 @@ fn main() {
     }
     let secs = start.elapsed().as_secs_f64();
     let rate = (n * steps) as f64 / secs;
-    println!("num_envs={n} threads={threads} steps={steps}: {rate:.0} env-steps/s, {:.1} ns per env-step", 1e9 / rate);
+    println!(
+        "num_envs={n} threads={threads} steps={steps}: {rate:.0} env-steps/s, {:.1} ns per env-step",
+        1e9 / rate
+    );
 }

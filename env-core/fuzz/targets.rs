@@ -28,7 +28,11 @@ pub fn step(data: &[u8]) {
     if data.len() < 2 {
         return;
     }
-    let mut p = if data[0] & 1 == 0 { Params::auv() } else { Params::buoy_sea() };
+    let mut p = if data[0] & 1 == 0 {
+        Params::auv()
+    } else {
+        Params::buoy_sea()
+    };
     p.randomization.enabled = data[0] & 2 != 0;
     p.water.current.enabled = data[0] & 4 != 0;
     p.water.payload.enabled = data[0] & 8 != 0;
@@ -53,11 +57,17 @@ pub fn step(data: &[u8]) {
             assert!(obs.iter().all(|x| x.is_finite()));
             break;
         }
-        let actions: Vec<f64> = chunk.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect();
+        let actions: Vec<f64> = chunk
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+            .collect();
         let before = env.snapshot();
         match env.step(&actions, out.buffers()) {
             Ok(()) => {
-                assert!(actions.iter().all(|a| a.is_finite()), "a non-finite action was accepted");
+                assert!(
+                    actions.iter().all(|a| a.is_finite()),
+                    "a non-finite action was accepted"
+                );
                 assert!(out.obs.iter().all(|x| x.is_finite() && (-1.0..=1.0).contains(x)));
                 for i in 0..n {
                     let s = env.state(i).unwrap();

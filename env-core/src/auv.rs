@@ -111,13 +111,13 @@ impl Auv {
 
     /// Cross-flow drag sums for relative heave velocity w_r and pitch rate q, per unit
     /// (1/2 rho C_D): (integral of b w_l|w_l| dx, integral of b w_l|w_l| x dx).
-    #[inline]
+    #[inline(always)]
     pub fn drag_sums(&self, w_r: f64, q: f64) -> (f64, f64) {
         self.drag.integrals(w_r, q)
     }
 
     /// External force Z and moment M (without the inertial terms); `sin_cos` is that of theta.
-    #[inline]
+    #[inline(always)]
     pub fn force_moment(&self, c: &Conditions, s: &State, t: f64, sin_cos: (f64, f64)) -> (f64, f64) {
         let g = self.water.gravity;
         let d = &self.derivatives;
@@ -130,7 +130,7 @@ impl Auv {
         // (W - B) as g (m - rho V), so that a neutral vehicle in its own water is exactly neutral.
         let net_weight = g * (self.mass - rho * volume);
         let ballast_weight = g * (s[M1] + s[M2] + c.trim_mass - c.released_mass);
-        let w_r = w - WaterColumn::current(c, t);
+        let w_r = w - self.water.current(c, t);
         let (drag_f, drag_m) = if c.drag_coefficient == 0.0 {
             (0.0, 0.0)
         } else {
@@ -157,9 +157,9 @@ impl Dynamics for Auv {
         &self.water
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, c: &Conditions, s: &State, flow: &[f64; 2], t: f64) -> State {
-        let (sin_t, cos_t) = libm::sincos(s[THETA]);
+        let (sin_t, cos_t) = crate::trig::sincos(s[THETA]);
         let (force, moment) = self.force_moment(c, s, t, (sin_t, cos_t));
         let mi = &self.mass_matrix_inverse;
         [

@@ -1,10 +1,12 @@
 //! The batched stepper: N environments stepped together by one control period.
+// Lane loops index several arrays in step so that they vectorise.
+#![allow(clippy::needless_range_loop)]
 
 use crate::auv::Auv;
 use crate::buoy::Buoy;
 use crate::error::{Error, Result};
 use crate::layout::{blocks_for, Lane, BLOCK, BLOCK_LEN};
-use crate::model::{rk4_step, Conditions, Dynamics, State, M1, M2, Q, THETA, W, Z};
+use crate::model::{rk4_block, BlockConditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
 use crate::params::{ObservationMode, Params, Vehicle};
 use crate::pump::{Pump, PumpState};
 use crate::rng::{self, Stream};
@@ -732,7 +734,7 @@ fn split<D: Dynamics>(
     );
 }
 
-/// Step environments [0, n) of a contiguous range (local indices).
+/// Step environments [0, n) of a contiguous range (local indices), block by block.
 #[allow(clippy::too_many_arguments)]
 fn step_range<D: Dynamics>(
     k: &Kernel<'_, D>,
@@ -740,47 +742,167 @@ fn step_range<D: Dynamics>(
     rngs: &mut [Stream],
     actions: &[f64],
     active: Option<&[bool]>,
-    out: StepBuffers<'_>,
+    mut out: StepBuffers<'_>,
     n: usize,
     dim: usize,
     tanks: usize,
 ) {
     for (b, block) in data.chunks_exact_mut(BLOCK_LEN).enumerate() {
+        let first = b * BLOCK;
+        if first >= n {
+            return;
+        }
+        let lanes = (n - first).min(BLOCK);
+        let mut run = [false; BLOCK];
+        for (l, r) in run.iter_mut().enumerate().take(lanes) {
+            *r = active.is_none_or(|m| m[first + l]);
+        }
+        step_block(
+            k,
+            block,
+            &mut rngs[first..first + lanes],
+            actions,
+            &run,
+            &mut out,
+            first,
+            dim,
+            tanks,
+        );
+    }
+}
+
+/// One control step of the lanes of a block where `run` is set. The physics of all lanes
+/// advances together (the RK4 loops run over lanes); pumps, sensors and outputs go lane by lane.
+#[allow(clippy::too_many_arguments)]
+fn step_block<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    block: &mut [f64],
+    rngs: &mut [Stream],
+    actions: &[f64],
+    run: &[bool; BLOCK],
+    out: &mut StepBuffers<'_>,
+    first: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    let p = k.params;
+    let dt = p.timing.physics_step;
+    let cap = p.vbs.tank_capacity;
+    let water = k.dynamics.water();
+    let mut lane = [Lane::default(); BLOCK];
+    let mut s = [[0.0; LANES]; 6];
+    let mut pumps = [[PumpState::default(); BLOCK]; 2];
+    let mut cmd = [[0.0; BLOCK]; 2];
+    let mut c = BlockConditions::default();
+    let mut t0 = [0.0; BLOCK];
+    for l in 0..BLOCK {
+        if !run[l] {
+            continue;
+        }
+        let ln = Lane::load(block, l);
+        [s[W][l], s[Q][l], s[THETA][l], s[Z][l], s[M1][l], s[M2][l]] = [
+            ln.heave_velocity,
+            ln.pitch_rate,
+            ln.pitch,
+            ln.depth,
+            ln.ballast1,
+            ln.ballast2,
+        ];
+        pumps[0][l] = PumpState {
+            flow: ln.flow1,
+            valve: ln.valve1,
+            switch_left: ln.switch_left1,
+            switch_to: ln.switch_to1,
+        };
+        pumps[1][l] = PumpState {
+            flow: ln.flow2,
+            valve: ln.valve2,
+            switch_left: ln.switch_left2,
+            switch_to: ln.switch_to2,
+        };
+        for t in 0..tanks {
+            cmd[t][l] = actions[(first + l) * tanks + t].clamp(-1.0, 1.0);
+        }
+        c.drag_coefficient[l] = ln.drag_coefficient;
+        c.cg_z[l] = ln.cg_z;
+        c.trim_mass[l] = ln.trim_mass;
+        c.water_density[l] = ln.water_density;
+        c.current_amplitude[l] = ln.current_amplitude;
+        c.current_omega[l] = ln.current_omega;
+        c.current_phase[l] = ln.current_phase;
+        t0[l] = ln.steps * p.timing.control_period;
+        lane[l] = ln;
+    }
+    let (start_state, start_pumps) = (s, pumps);
+    let mut energy = [0.0; BLOCK];
+    for j in 0..k.substeps {
+        let mut t = [0.0; LANES];
+        let mut flow = [[0.0; LANES]; 2];
         for l in 0..BLOCK {
-            let i = b * BLOCK + l;
-            if i >= n {
-                return;
-            }
-            if active.is_some_and(|m| !m[i]) {
+            if !run[l] {
                 continue;
             }
-            let mut lane = Lane::load(block, l);
-            let mut cmd = [0.0; 2];
-            for (t, c) in cmd.iter_mut().enumerate().take(tanks) {
-                *c = actions[i * tanks + t].clamp(-1.0, 1.0);
+            let ln = &lane[l];
+            t[l] = t0[l] + j as f64 * dt;
+            c.released_mass[l] = if ln.payload_mass > 0.0 && t[l] >= ln.payload_time {
+                ln.payload_mass
+            } else {
+                0.0
+            };
+            // The pump sees the pressure at mid-step, so its pressure limit (which varies over a
+            // few metres) is second-order accurate in the physics step, like the rest.
+            let pressure = water.pressure(ln.water_density, s[Z][l] + 0.5 * dt * s[W][l]);
+            for tank in 0..D::TANKS {
+                flow[tank][l] = k
+                    .pump
+                    .advance(&mut pumps[tank][l], cmd[tank][l], s[M1 + tank][l], pressure, dt);
+                energy[l] += k.pump.power(flow[tank][l], pressure, ln.water_density) * dt;
             }
-            let row = step_lane(k, &mut lane, &mut rngs[i], cmd);
-            lane.store(block, l);
-            row.write(k.params, k.pump, &lane, &mut out.obs[i * dim..(i + 1) * dim]);
-            out.reward[i] = row.reward;
-            out.terminated[i] = row.terminated;
-            out.truncated[i] = row.truncated;
-            out.depth[i] = lane.depth;
-            out.heave_velocity[i] = lane.heave_velocity;
-            out.pitch[i] = lane.pitch;
-            out.pitch_rate[i] = lane.pitch_rate;
-            let flows = [lane.flow1, lane.flow2];
-            let ballast = [lane.ballast1, lane.ballast2];
-            for t in 0..tanks {
-                out.ballast[i * tanks + t] = ballast[t];
-                out.pump_flow[i * tanks + t] = flows[t];
-            }
-            out.step_energy[i] = row.energy;
-            out.depth_error[i] = lane.depth - lane.target_depth;
-            out.reward_depth[i] = row.reward_terms[0];
-            out.reward_energy[i] = row.reward_terms[1];
-            out.reward_pitch[i] = row.reward_terms[2];
         }
+        rk4_block(k.dynamics, &c, &mut s, &flow, &t, dt, cap);
+    }
+    for l in 0..BLOCK {
+        if !run[l] {
+            continue;
+        }
+        let i = first + l;
+        let state = [s[W][l], s[Q][l], s[THETA][l], s[Z][l], s[M1][l], s[M2][l]];
+        let start = [
+            start_state[W][l],
+            start_state[Q][l],
+            start_state[THETA][l],
+            start_state[Z][l],
+            start_state[M1][l],
+            start_state[M2][l],
+        ];
+        let ln = &mut lane[l];
+        let row = finish_lane(
+            k,
+            ln,
+            &mut rngs[l],
+            (state, [pumps[0][l], pumps[1][l]], energy[l]),
+            (start, [start_pumps[0][l], start_pumps[1][l]]),
+        );
+        ln.store(block, l);
+        write_obs(p, k.pump, ln, &row.readings, &mut out.obs[i * dim..(i + 1) * dim]);
+        out.reward[i] = row.reward;
+        out.terminated[i] = row.terminated;
+        out.truncated[i] = row.truncated;
+        out.depth[i] = ln.depth;
+        out.heave_velocity[i] = ln.heave_velocity;
+        out.pitch[i] = ln.pitch;
+        out.pitch_rate[i] = ln.pitch_rate;
+        let flows = [ln.flow1, ln.flow2];
+        let ballast = [ln.ballast1, ln.ballast2];
+        for t in 0..tanks {
+            out.ballast[i * tanks + t] = ballast[t];
+            out.pump_flow[i * tanks + t] = flows[t];
+        }
+        out.step_energy[i] = row.energy;
+        out.depth_error[i] = ln.depth - ln.target_depth;
+        out.reward_depth[i] = row.reward_terms[0];
+        out.reward_energy[i] = row.reward_terms[1];
+        out.reward_pitch[i] = row.reward_terms[2];
     }
 }
 
@@ -794,75 +916,23 @@ struct Row {
     truncated: bool,
 }
 
-impl Row {
-    fn write(&self, p: &Params, pump: &Pump, lane: &Lane, obs: &mut [f32]) {
-        write_obs(p, pump, lane, &self.readings, obs);
-    }
-}
-
+/// After the physics: the fault check, the clock, the lane's new state, the sensor readings and
+/// the reward. `end` is (state, pumps, energy) after the step, `start` (state, pumps) before it.
 #[inline]
-fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, rng: &mut Stream, cmd: [f64; 2]) -> Row {
+fn finish_lane<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    lane: &mut Lane,
+    rng: &mut Stream,
+    end: (State, [PumpState; 2], f64),
+    start: (State, [PumpState; 2]),
+) -> Row {
     let p = k.params;
-    let dt = p.timing.physics_step;
-    let cap = p.vbs.tank_capacity;
-    let water = k.dynamics.water();
-    let mut s: State = [
-        lane.heave_velocity,
-        lane.pitch_rate,
-        lane.pitch,
-        lane.depth,
-        lane.ballast1,
-        lane.ballast2,
-    ];
-    let mut pumps = [
-        PumpState {
-            flow: lane.flow1,
-            valve: lane.valve1,
-            switch_left: lane.switch_left1,
-            switch_to: lane.switch_to1,
-        },
-        PumpState {
-            flow: lane.flow2,
-            valve: lane.valve2,
-            switch_left: lane.switch_left2,
-            switch_to: lane.switch_to2,
-        },
-    ];
-    let (start_state, start_pumps) = (s, pumps);
-    let t0 = lane.steps * p.timing.control_period;
-    let mut energy = 0.0;
-    let mut c = Conditions {
-        drag_coefficient: lane.drag_coefficient,
-        cg_z: lane.cg_z,
-        trim_mass: lane.trim_mass,
-        water_density: lane.water_density,
-        current_amplitude: lane.current_amplitude,
-        current_omega: lane.current_omega,
-        current_phase: lane.current_phase,
-        released_mass: 0.0,
-    };
-    for j in 0..k.substeps {
-        let t = t0 + j as f64 * dt;
-        c.released_mass = if lane.payload_mass > 0.0 && t >= lane.payload_time {
-            lane.payload_mass
-        } else {
-            0.0
-        };
-        // The pump sees the pressure at mid-step, so its pressure limit (which varies over a few
-        // metres) is second-order accurate in the physics step, like the rest.
-        let pressure = water.pressure(lane.water_density, s[Z] + 0.5 * dt * s[W]);
-        let mut flow = [0.0; 2];
-        for tank in 0..D::TANKS {
-            flow[tank] = k.pump.advance(&mut pumps[tank], cmd[tank], s[M1 + tank], pressure, dt);
-            energy += k.pump.power(flow[tank], pressure, lane.water_density) * dt;
-        }
-        rk4_step(k.dynamics, &c, &mut s, &flow, t, dt, cap);
-    }
+    let (mut s, mut pumps, mut energy) = end;
     // Never hand back a non-finite state: keep the last finite one, flag the fault and end the
     // episode (parameters that make the RK4 step unstable are the usual cause).
     let fault = !(s.iter().all(|x| x.is_finite()) && energy.is_finite());
     if fault {
-        (s, pumps, energy) = (start_state, start_pumps, 0.0);
+        (s, pumps, energy) = (start.0, start.1, 0.0);
     }
     lane.fault = if fault { 1.0 } else { 0.0 };
     lane.steps += 1.0;

@@ -39,13 +39,13 @@ impl Dynamics for Buoy {
         &self.water
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, c: &Conditions, s: &State, flow: &[f64; 2], t: f64) -> State {
         let g = self.water.gravity;
         let z = s[Z];
         let rho = self.water.density(c.water_density, z);
         let volume = self.water.volume(self.volume, c.water_density, z);
-        let w_r = s[W] - WaterColumn::current(c, t);
+        let w_r = s[W] - self.water.current(c, t);
         let force = g * (self.mass - rho * volume) + g * (s[M1] + c.trim_mass - c.released_mass)
             - 0.5 * c.drag_coefficient * rho * self.projected_area * w_r.abs() * w_r;
         let mut ds = [0.0; 6];

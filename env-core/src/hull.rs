@@ -161,19 +161,16 @@ impl DragTable {
         self.total[0]
     }
 
-    /// F_k(x) for k = 0..3, x clamped to the hull.
-    #[inline]
+    /// F_k(x) for k = 0..3, x clamped to the hull; branch-free so that it vectorises.
+    #[inline(always)]
     fn cumulative(&self, x: f64) -> [f64; 4] {
-        if x <= self.x_min {
-            return [0.0; 4];
-        }
-        if x >= self.x_max {
-            return self.total;
-        }
-        let u = (x - self.x_min) * self.inv_step;
+        let u = ((x - self.x_min) * self.inv_step).clamp(0.0, (self.nodes.len() - 1) as f64);
         let j = (u as usize).min(self.nodes.len() - 2);
         let t = u - j as f64;
-        let (n0, n1) = (&self.nodes[j], &self.nodes[j + 1]);
+        // SAFETY: j <= len - 2 by the `min` above, and the table has at least 17 nodes (16 or
+        // more intervals, checked by the parameter validation), so j and j + 1 are in bounds.
+        // Unchecked indexing keeps panics out of the lane loop, which is what lets it vectorise.
+        let (n0, n1) = unsafe { (self.nodes.get_unchecked(j), self.nodes.get_unchecked(j + 1)) };
         let t2 = t * t;
         let t3 = t2 * t;
         let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
@@ -188,33 +185,20 @@ impl DragTable {
     }
 
     /// (integral of b w_l |w_l| dx, integral of b w_l |w_l| x dx) with w_l = w_r - x q.
-    #[inline]
+    #[inline(always)]
     pub fn integrals(&self, w_r: f64, q: f64) -> (f64, f64) {
-        let quad = |m: &[f64; 4], sign: f64| {
-            let a = w_r * w_r;
-            let b = -2.0 * w_r * q;
-            let c = q * q;
-            (
-                sign * (a * m[0] + b * m[1] + c * m[2]),
-                sign * (a * m[1] + b * m[2] + c * m[3]),
-            )
-        };
-        if q == 0.0 {
-            let s = w_r * w_r.abs();
-            return (s * self.total[0], s * self.total[1]);
-        }
-        // w_l = q (x* - x): sign(q) below x*, -sign(q) above.
+        // q = 0 is the limit q -> 0+: the split point runs off the hull on the side that gives
+        // w_r |w_r| times the whole-hull moments.
+        let q = if q == 0.0 { f64::MIN_POSITIVE } else { q };
         let lower = self.cumulative(w_r / q);
-        let upper = [
-            self.total[0] - lower[0],
-            self.total[1] - lower[1],
-            self.total[2] - lower[2],
-            self.total[3] - lower[3],
-        ];
+        let (a, b, c) = (w_r * w_r, -2.0 * w_r * q, q * q);
+        // w_l = q (x* - x): sign(q) below x*, -sign(q) above; the upper moments are total - lower.
         let sq = q.signum();
-        let (f0, m0) = quad(&lower, sq);
-        let (f1, m1) = quad(&upper, -sq);
-        (f0 + f1, m0 + m1)
+        let mut f = [0.0; 4];
+        for k in 0..4 {
+            f[k] = sq * (2.0 * lower[k] - self.total[k]);
+        }
+        (a * f[0] + b * f[1] + c * f[2], a * f[1] + b * f[2] + c * f[3])
     }
 }
 

@@ -1,5 +1,7 @@
 //! What both plants share: the state layout, the water column, the per-episode draws the
 //! dynamics read, and the RK4 step with the surface condition.
+// Lane loops index several arrays in step so that they vectorise.
+#![allow(clippy::needless_range_loop)]
 
 use crate::params::Params;
 
@@ -38,6 +40,8 @@ pub struct WaterColumn {
     /// (density jump, centre depth, thickness) of the pycnocline, if any.
     pub pycnocline: Option<(f64, f64, f64)>,
     pub compressibility: f64,
+    /// Whether a vertical current is on (its draws are per episode).
+    pub has_current: bool,
 }
 
 impl WaterColumn {
@@ -47,11 +51,12 @@ impl WaterColumn {
             gravity: p.water.gravity,
             pycnocline: pc.enabled.then_some((pc.density_jump, pc.center_depth, pc.thickness)),
             compressibility: p.water.hull_compressibility,
+            has_current: p.water.current.enabled,
         }
     }
 
     /// rho(z) (kg/m^3).
-    #[inline]
+    #[inline(always)]
     pub fn density(&self, surface_density: f64, z: f64) -> f64 {
         match self.pycnocline {
             Some((jump, centre, thickness)) => surface_density + jump * libm::tanh((z - centre) / thickness),
@@ -71,13 +76,13 @@ impl WaterColumn {
     }
 
     /// Gauge pressure p(z) = rho0 g z (Pa), zero above the surface.
-    #[inline]
+    #[inline(always)]
     pub fn pressure(&self, surface_density: f64, z: f64) -> f64 {
         surface_density * self.gravity * z.max(0.0)
     }
 
     /// Displaced volume V(z) = V0 (1 - kappa p(z)).
-    #[inline]
+    #[inline(always)]
     pub fn volume(&self, v0: f64, surface_density: f64, z: f64) -> f64 {
         if self.compressibility == 0.0 {
             v0
@@ -87,12 +92,45 @@ impl WaterColumn {
     }
 
     /// Vertical water velocity w_c(t), positive down.
-    #[inline]
-    pub fn current(c: &Conditions, t: f64) -> f64 {
-        if c.current_amplitude == 0.0 {
-            0.0
+    #[inline(always)]
+    pub fn current(&self, c: &Conditions, t: f64) -> f64 {
+        if self.has_current {
+            c.current_amplitude * crate::trig::sin(c.current_omega * t + c.current_phase)
         } else {
-            c.current_amplitude * libm::sin(c.current_omega * t + c.current_phase)
+            0.0
+        }
+    }
+}
+
+/// Lanes of a block: the environments stepped together, one array slot each.
+pub const LANES: usize = crate::layout::BLOCK;
+pub type Lanes = [f64; LANES];
+
+/// [`Conditions`] of each lane of a block.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BlockConditions {
+    pub drag_coefficient: Lanes,
+    pub cg_z: Lanes,
+    pub trim_mass: Lanes,
+    pub water_density: Lanes,
+    pub current_amplitude: Lanes,
+    pub current_omega: Lanes,
+    pub current_phase: Lanes,
+    pub released_mass: Lanes,
+}
+
+impl BlockConditions {
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> Conditions {
+        Conditions {
+            drag_coefficient: self.drag_coefficient[l],
+            cg_z: self.cg_z[l],
+            trim_mass: self.trim_mass[l],
+            water_density: self.water_density[l],
+            current_amplitude: self.current_amplitude[l],
+            current_omega: self.current_omega[l],
+            current_phase: self.current_phase[l],
+            released_mass: self.released_mass[l],
         }
     }
 }
@@ -105,6 +143,86 @@ pub trait Dynamics: Sync + Send {
     fn water(&self) -> &WaterColumn;
     /// ds/dt at state s, time t, with the pump flows (kg/s) held.
     fn derivatives(&self, c: &Conditions, s: &State, flow: &[f64; 2], t: f64) -> State;
+
+    /// The derivatives of every lane of a block, state-major (`s[W][lane]`). The body is the
+    /// scalar model, inlined and free of branches and calls, so the loop over lanes vectorises.
+    #[inline(always)]
+    fn derivatives_block(
+        &self,
+        c: &BlockConditions,
+        s: &[Lanes; 6],
+        flow: &[Lanes; 2],
+        t: &Lanes,
+        out: &mut [Lanes; 6],
+    ) {
+        for l in 0..LANES {
+            let d = self.derivatives(
+                &c.lane(l),
+                &[s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]],
+                &[flow[0][l], flow[1][l]],
+                t[l],
+            );
+            for i in 0..6 {
+                out[i][l] = d[i];
+            }
+        }
+    }
+}
+
+/// [`rk4_step`] for every lane of a block at once, with the same arithmetic lane by lane.
+#[inline(always)]
+pub fn rk4_block<D: Dynamics>(
+    d: &D,
+    c: &BlockConditions,
+    s: &mut [Lanes; 6],
+    flow: &[Lanes; 2],
+    t: &Lanes,
+    dt: f64,
+    cap: f64,
+) {
+    let mut k1 = [[0.0; LANES]; 6];
+    let mut k2 = k1;
+    let mut k3 = k1;
+    let mut k4 = k1;
+    let mut tmp = k1;
+    let mut tt = [0.0; LANES];
+    d.derivatives_block(c, s, flow, t, &mut k1);
+    for l in 0..LANES {
+        tt[l] = t[l] + 0.5 * dt;
+    }
+    for i in 0..6 {
+        for l in 0..LANES {
+            tmp[i][l] = s[i][l] + 0.5 * dt * k1[i][l];
+        }
+    }
+    d.derivatives_block(c, &tmp, flow, &tt, &mut k2);
+    for i in 0..6 {
+        for l in 0..LANES {
+            tmp[i][l] = s[i][l] + 0.5 * dt * k2[i][l];
+        }
+    }
+    d.derivatives_block(c, &tmp, flow, &tt, &mut k3);
+    for i in 0..6 {
+        for l in 0..LANES {
+            tmp[i][l] = s[i][l] + dt * k3[i][l];
+        }
+    }
+    for l in 0..LANES {
+        tt[l] = t[l] + dt;
+    }
+    d.derivatives_block(c, &tmp, flow, &tt, &mut k4);
+    for i in 0..6 {
+        for l in 0..LANES {
+            s[i][l] += dt / 6.0 * (k1[i][l] + 2.0 * k2[i][l] + 2.0 * k3[i][l] + k4[i][l]);
+        }
+    }
+    for l in 0..LANES {
+        s[M1][l] = s[M1][l].clamp(-cap, cap);
+        s[M2][l] = s[M2][l].clamp(-cap, cap);
+        let surfaced = s[Z][l] <= 0.0;
+        s[Z][l] = if surfaced { 0.0 } else { s[Z][l] };
+        s[W][l] = if surfaced { s[W][l].max(0.0) } else { s[W][l] };
+    }
 }
 
 /// One classic RK4 step of length dt, then the surface condition: at z <= 0 while rising the

@@ -71,7 +71,8 @@ fn a_compressible_hull_loses_buoyancy_with_depth_as_kappa_p_v() {
 fn a_neutral_vehicle_is_dragged_along_by_a_steady_current() {
     // Quadratic drag on the relative velocity: (M) dw/dt = (1/2) rho C_D A (w_c - w)^2, so
     // w(t) = a - a / (1 + a k t) with k = rho C_D A / (2 M) (the pitch coupling is small).
-    let p = quiet_auv();
+    let mut p = quiet_auv();
+    p.water.current.enabled = true;
     let auv = Auv::new(&p);
     let mut c = nominal_conditions(&p);
     let a = 0.04;

@@ -20,14 +20,29 @@ fn corpus(target: &str) -> Vec<Vec<u8>> {
 }
 
 const INTERESTING: [&[u8]; 12] = [
-    b"NaN", b"1e999", b"-0", b"null", b"[]", b"{}", b"\"x\"", b"true", b"1e-320", b"-1", b"0", b"99999999999999999999",
+    b"NaN",
+    b"1e999",
+    b"-0",
+    b"null",
+    b"[]",
+    b"{}",
+    b"\"x\"",
+    b"true",
+    b"1e-320",
+    b"-1",
+    b"0",
+    b"99999999999999999999",
 ];
 
 fn mutate(rng: &mut Stream, input: &[u8], corpus: &[Vec<u8>]) -> Vec<u8> {
     let mut v = input.to_vec();
     let rounds = 1 + rng.next_u32() % 4;
     for _ in 0..rounds {
-        let pos = if v.is_empty() { 0 } else { rng.next_u32() as usize % v.len() };
+        let pos = if v.is_empty() {
+            0
+        } else {
+            rng.next_u32() as usize % v.len()
+        };
         match rng.next_u32() % 7 {
             0 if !v.is_empty() => v[pos] ^= 1 << (rng.next_u32() % 8),
             1 if !v.is_empty() => v[pos] = rng.next_u32() as u8,
@@ -51,7 +66,15 @@ fn mutate(rng: &mut Stream, input: &[u8], corpus: &[Vec<u8>]) -> Vec<u8> {
             }
             _ => {
                 // Overwrite eight bytes with an extreme f64 (actions are read as f64 bits).
-                let specials = [f64::NAN, f64::INFINITY, -f64::INFINITY, f64::MAX, f64::MIN_POSITIVE / 4.0, -0.0, 1e300];
+                let specials = [
+                    f64::NAN,
+                    f64::INFINITY,
+                    -f64::INFINITY,
+                    f64::MAX,
+                    f64::MIN_POSITIVE / 4.0,
+                    -0.0,
+                    1e300,
+                ];
                 let bytes = specials[rng.next_u32() as usize % specials.len()].to_le_bytes();
                 for (k, b) in bytes.iter().enumerate() {
                     if let Some(slot) = v.get_mut(pos + k) {
@@ -66,7 +89,10 @@ fn mutate(rng: &mut Stream, input: &[u8], corpus: &[Vec<u8>]) -> Vec<u8> {
 }
 
 fn run(target: &str, f: fn(&[u8])) {
-    let seconds: f64 = std::env::var("FUZZ_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(3.0);
+    let seconds: f64 = std::env::var("FUZZ_SECONDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3.0);
     let seeds = corpus(target);
     for s in &seeds {
         f(s);

@@ -1,0 +1,103 @@
+//! sin and cos without branches or calls, so the per-lane physics can be vectorised: a
+//! Cody-Waite reduction by pi/2 and the fdlibm (FreeBSD msun) kernel polynomials, which are
+//! what `libm::sincos` evaluates for |x| <= pi/4. Accurate to about an ulp for |x| up to
+//! about 1e5 (a pitch or a current phase never comes near); deterministic everywhere.
+
+// The coefficients are fdlibm's, digit for digit.
+#![allow(clippy::excessive_precision)]
+
+const S1: f64 = -1.666_666_666_666_663_24e-1;
+const S2: f64 = 8.333_333_333_322_489_46e-3;
+const S3: f64 = -1.984_126_982_985_794_93e-4;
+const S4: f64 = 2.755_731_370_707_006_77e-6;
+const S5: f64 = -2.505_076_025_340_686_34e-8;
+const S6: f64 = 1.589_690_995_211_550_10e-10;
+
+const C1: f64 = 4.166_666_666_666_660_19e-2;
+const C2: f64 = -1.388_888_888_887_410_96e-3;
+const C3: f64 = 2.480_158_728_947_672_94e-5;
+const C4: f64 = -2.755_731_435_139_066_33e-7;
+const C5: f64 = 2.087_572_321_298_174_83e-9;
+const C6: f64 = -1.135_964_755_778_819_48e-11;
+
+const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+// pi/2 split in three parts (fdlibm's pio2_1, pio2_2, pio2_3): n * PIO2_1 is exact for |n| < 2^20.
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11;
+const PIO2_3: f64 = 2.022_266_248_711_166_455_8e-21;
+
+#[inline(always)]
+fn kernel_sin(x: f64) -> f64 {
+    let z = x * x;
+    let w = z * z;
+    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let v = z * x;
+    x + v * (S1 + z * r)
+}
+
+#[inline(always)]
+fn kernel_cos(x: f64) -> f64 {
+    let z = x * x;
+    let w = z * z;
+    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + z * r)
+}
+
+/// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer (ties to even) without a
+/// call, for |v| < 2^51.
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+
+/// (sin x, cos x).
+#[inline(always)]
+pub fn sincos(x: f64) -> (f64, f64) {
+    let v = (x * TWO_OVER_PI).clamp(-1e9, 1e9);
+    let n = (v + ROUNDER) - ROUNDER;
+    let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+    let (s, c) = (kernel_sin(r), kernel_cos(r));
+    // Quadrant n mod 4 by selects: 0 (s, c), 1 (c, -s), 2 (-s, -c), 3 (-c, s).
+    let q = (n as i32) & 3;
+    let swap = q & 1 == 1;
+    let (sin, cos) = if swap { (c, s) } else { (s, c) };
+    let sin = if q == 2 || q == 3 { -sin } else { sin };
+    let cos = if q == 1 || q == 2 { -cos } else { cos };
+    (sin, cos)
+}
+
+/// sin x.
+#[inline(always)]
+pub fn sin(x: f64) -> f64 {
+    sincos(x).0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn agrees_with_libm_to_an_ulp_or_two() {
+        let mut worst: f64 = 0.0;
+        for k in -200_000..=200_000 {
+            let x = k as f64 * 1.37e-4 + 0.1234 * (k % 7) as f64;
+            let (s, c) = sincos(x);
+            let (ls, lc) = libm::sincos(x);
+            worst = worst.max((s - ls).abs()).max((c - lc).abs());
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "worst difference {worst:e}");
+        for x in [1e3, -7.5e4, 3.0e4 + 0.5] {
+            let (s, c) = sincos(x);
+            let (ls, lc) = libm::sincos(x);
+            assert!((s - ls).abs() < 1e-12 && (c - lc).abs() < 1e-12, "{x}");
+        }
+    }
+
+    #[test]
+    fn small_angles_match_libm_exactly() {
+        // For |x| <= pi/4 both evaluate the same kernels.
+        for k in 0..10_000 {
+            let x = (k as f64 / 10_000.0 - 0.5) * 1.5;
+            assert_eq!(sincos(x), libm::sincos(x), "{x}");
+        }
+    }
+}
