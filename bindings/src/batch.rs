@@ -1,7 +1,7 @@
 //! `vbs_gym._core.BatchEnv`: N environments of the core stepped together.
 
 use crate::convert;
-use crate::errors::{err, guard, lift, Kind};
+use crate::errors::{err, from_core, guard, lift, Kind};
 use env_core::{BatchEnv as CoreBatch, Params, StepOutput, Vehicle};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
@@ -85,8 +85,8 @@ impl BatchEnv {
             if !mask[i] {
                 continue;
             }
-            let s = lift(Ok(self.inner.state(i)))?;
-            let target = lift(Ok(self.inner.target_depth(i)))?;
+            let s = self.inner.state(i).map_err(from_core)?;
+            let target = self.inner.target_depth(i).map_err(from_core)?;
             (w[i], q[i], pitch[i], depth[i]) = (s[0], s[1], s[2], s[3]);
             for t in 0..tanks {
                 ballast[i * tanks + t] = s[4 + t];
@@ -271,7 +271,7 @@ impl BatchEnv {
     /// The true plant state of environment i: [w, q, theta, z, m1, m2].
     fn state<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let i = self.index(i)?;
-        let s = lift(Ok(self.inner.state(i)))?;
+        let s = self.inner.state(i).map_err(from_core)?;
         Ok(PyArray1::from_slice(py, &s))
     }
 
@@ -290,7 +290,7 @@ impl BatchEnv {
     /// Target depth of each environment's episode (m).
     fn target_depths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let v = (0..self.inner.num_envs())
-            .map(|i| lift(Ok(self.inner.target_depth(i))))
+            .map(|i| self.inner.target_depth(i).map_err(from_core))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(PyArray1::from_vec(py, v))
     }
@@ -298,7 +298,7 @@ impl BatchEnv {
     /// Elapsed episode time of each environment (s).
     fn times<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let v = (0..self.inner.num_envs())
-            .map(|i| lift(Ok(self.inner.time(i))))
+            .map(|i| self.inner.time(i).map_err(from_core))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(PyArray1::from_vec(py, v))
     }
@@ -306,7 +306,7 @@ impl BatchEnv {
     /// Pump energy used so far in each environment's episode (J).
     fn episode_energies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let v = (0..self.inner.num_envs())
-            .map(|i| lift(Ok(self.inner.episode_energy(i))))
+            .map(|i| self.inner.episode_energy(i).map_err(from_core))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(PyArray1::from_vec(py, v))
     }
