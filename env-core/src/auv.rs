@@ -1,7 +1,9 @@
 //! The AUV with two VBS in the vertical plane (MODEL.md sections 2-4, paper eqs. 13-19).
+// Lane loops index several arrays in step so that they vectorise.
+#![allow(clippy::needless_range_loop)]
 
 use crate::hull::{DragTable, HullGeometry};
-use crate::model::{Conditions, Dynamics, State, WaterColumn, M1, M2, Q, THETA, W, Z};
+use crate::model::{BlockConditions, Conditions, Dynamics, Lanes, State, WaterColumn, LANES, M1, M2, Q, THETA, W, Z};
 use crate::params::{HydroPreset, Params};
 
 /// Dimensional hydrodynamic derivatives (the U-terms include U).
@@ -170,5 +172,61 @@ impl Dynamics for Auv {
             flow[0],
             flow[1],
         ]
+    }
+
+    /// The same arithmetic as [`Auv::derivatives`], lane-parallel: each step is a loop over the
+    /// lanes of a block, so the compiler vectorises it.
+    #[inline(always)]
+    fn derivatives_block(
+        &self,
+        c: &BlockConditions,
+        s: &[Lanes; 6],
+        flow: &[Lanes; 2],
+        t: &Lanes,
+        out: &mut [Lanes; 6],
+    ) {
+        let g = self.water.gravity;
+        let d = &self.derivatives;
+        let u = self.surge_speed;
+        let mi = &self.mass_matrix_inverse;
+        let weight = self.mass * g;
+        let mut sin_t = [0.0; LANES];
+        let mut cos_t = [0.0; LANES];
+        for l in 0..LANES {
+            (sin_t[l], cos_t[l]) = crate::trig::sincos(s[THETA][l]);
+        }
+        let mut rho = [0.0; LANES];
+        let mut volume = [0.0; LANES];
+        let mut w_r = [0.0; LANES];
+        for l in 0..LANES {
+            rho[l] = self.water.density(c.water_density[l], s[Z][l]);
+            volume[l] = self.water.volume(self.geometry.volume, c.water_density[l], s[Z][l]);
+            w_r[l] = s[W][l] - self.water.current(&c.lane(l), t[l]);
+        }
+        let mut drag_f = [0.0; LANES];
+        let mut drag_m = [0.0; LANES];
+        self.drag.integrals_block(&w_r, &s[Q], &mut drag_f, &mut drag_m);
+        for l in 0..LANES {
+            let (w, q) = (s[W][l], s[Q][l]);
+            let buoyancy = rho[l] * g * volume[l];
+            let net_weight = g * (self.mass - rho[l] * volume[l]);
+            let ballast_weight = g * (s[M1][l] + s[M2][l] + c.trim_mass[l] - c.released_mass[l]);
+            let half_rho_cd = 0.5 * rho[l] * c.drag_coefficient[l];
+            let force = d.z_w * w + (self.mass * u + d.z_q) * q + (net_weight + ballast_weight) * cos_t[l]
+                - half_rho_cd * drag_f[l];
+            let moment = d.m_w * w
+                + (d.m_q - self.mass * self.cg_x * u) * q
+                + (self.cg_x * weight - self.cb_x * buoyancy) * cos_t[l]
+                - (c.cg_z[l] * weight - self.cb_z * buoyancy) * sin_t[l]
+                + g * (-self.forward_arm * s[M1][l] + self.aft_arm * s[M2][l]) * cos_t[l]
+                + half_rho_cd * drag_m[l]
+                + self.trim_moment;
+            out[W][l] = mi[0][0] * force + mi[0][1] * moment;
+            out[Q][l] = mi[1][0] * force + mi[1][1] * moment;
+            out[THETA][l] = q;
+            out[Z][l] = -u * sin_t[l] + w * cos_t[l];
+            out[M1][l] = flow[0][l];
+            out[M2][l] = flow[1][l];
+        }
     }
 }

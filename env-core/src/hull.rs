@@ -1,5 +1,8 @@
 //! Myring hull geometry (MODEL.md section 1) and the integrals the model needs from it.
+// Lane loops index several arrays in step so that they vectorise.
+#![allow(clippy::needless_range_loop)]
 
+use crate::model::{Lanes, LANES};
 use crate::params::Hull;
 use crate::quadrature::gauss_legendre;
 
@@ -165,7 +168,7 @@ impl DragTable {
     #[inline(always)]
     fn cumulative(&self, x: f64) -> [f64; 4] {
         let u = ((x - self.x_min) * self.inv_step).clamp(0.0, (self.nodes.len() - 1) as f64);
-        let j = (u as usize).min(self.nodes.len() - 2);
+        let j = (u as i32).min(self.nodes.len() as i32 - 2) as usize;
         let t = u - j as f64;
         // SAFETY: j <= len - 2 by the `min` above, and the table has at least 17 nodes (16 or
         // more intervals, checked by the parameter validation), so j and j + 1 are in bounds.
@@ -182,6 +185,55 @@ impl DragTable {
             out[k] = h00 * n0[k] + h10 * n0[4 + k] + h01 * n1[k] + h11 * n1[4 + k];
         }
         out
+    }
+
+    /// [`DragTable::integrals`] for every lane of a block, in loops the compiler vectorises
+    /// (the table reads are a gather; the rest is lane-parallel arithmetic).
+    #[inline(always)]
+    pub fn integrals_block(&self, w_r: &Lanes, q: &Lanes, force: &mut Lanes, moment: &mut Lanes) {
+        let last = (self.nodes.len() - 1) as f64;
+        let mut qe = [0.0; LANES];
+        let mut u = [0.0; LANES];
+        let mut j = [0i32; LANES];
+        for l in 0..LANES {
+            qe[l] = if q[l] == 0.0 { f64::MIN_POSITIVE } else { q[l] };
+            u[l] = ((w_r[l] / qe[l] - self.x_min) * self.inv_step).clamp(0.0, last);
+            j[l] = (u[l] as i32).min(self.nodes.len() as i32 - 2);
+        }
+        let mut n0 = [[0.0; LANES]; 8];
+        let mut n1 = [[0.0; LANES]; 8];
+        for l in 0..LANES {
+            // SAFETY: 0 <= j <= len - 2 (u is clamped to [0, len - 1] and j capped), so j and
+            // j + 1 index the table.
+            let (a, b) = unsafe {
+                (
+                    self.nodes.get_unchecked(j[l] as usize),
+                    self.nodes.get_unchecked(j[l] as usize + 1),
+                )
+            };
+            for k in 0..8 {
+                n0[k][l] = a[k];
+                n1[k][l] = b[k];
+            }
+        }
+        for l in 0..LANES {
+            let t = u[l] - j[l] as f64;
+            let t2 = t * t;
+            let t3 = t2 * t;
+            let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+            let h10 = (t3 - 2.0 * t2 + t) * self.step;
+            let h01 = -2.0 * t3 + 3.0 * t2;
+            let h11 = (t3 - t2) * self.step;
+            let sq = qe[l].signum();
+            let mut f = [0.0; 4];
+            for k in 0..4 {
+                let lower = h00 * n0[k][l] + h10 * n0[4 + k][l] + h01 * n1[k][l] + h11 * n1[4 + k][l];
+                f[k] = sq * (2.0 * lower - self.total[k]);
+            }
+            let (a, b, c) = (w_r[l] * w_r[l], -2.0 * w_r[l] * qe[l], qe[l] * qe[l]);
+            force[l] = a * f[0] + b * f[1] + c * f[2];
+            moment[l] = a * f[1] + b * f[2] + c * f[3];
+        }
     }
 
     /// (integral of b w_l |w_l| dx, integral of b w_l |w_l| x dx) with w_l = w_r - x q.

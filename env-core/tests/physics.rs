@@ -230,3 +230,62 @@ fn drag_integrals_converge_and_match_a_brute_force_reference() {
         assert!((base.0 - fine.0).abs() < 1e-4 * scale && (base.1 - fine.1).abs() < 1e-4 * scale);
     }
 }
+
+#[test]
+fn block_derivatives_equal_the_scalar_model_lane_by_lane() {
+    use env_core::model::{BlockConditions, Dynamics, LANES};
+    for setup in 0..3 {
+        let mut p = quiet_auv();
+        if setup == 1 {
+            p.water.pycnocline.enabled = true;
+            p.water.hull_compressibility = 2e-10;
+            p.hydrodynamics.surge_speed = 0.7;
+        }
+        if setup == 2 {
+            p.water.current.enabled = true;
+            p.hydrodynamics.preset = HydroPreset::Strip;
+        }
+        let auv = Auv::new(&p);
+        let mut c = BlockConditions::default();
+        let mut s = [[0.0; LANES]; 6];
+        let mut flow = [[0.0; LANES]; 2];
+        let mut t = [0.0; LANES];
+        for l in 0..LANES {
+            let x = l as f64 / LANES as f64 - 0.4;
+            c.drag_coefficient[l] = 0.8 + 0.1 * x;
+            c.cg_z[l] = 0.015 + 0.01 * x;
+            c.trim_mass[l] = x;
+            c.water_density[l] = 1025.0 + 3.0 * x;
+            c.current_amplitude[l] = 0.03;
+            c.current_omega[l] = 0.01;
+            c.current_phase[l] = 5.0 * x;
+            c.released_mass[l] = if l % 3 == 0 { 1.0 } else { 0.0 };
+            s[0][l] = 0.3 * x;
+            s[1][l] = if l == 5 { 0.0 } else { 0.02 * x };
+            s[2][l] = if l == 7 { 2.5 } else { 0.2 * x };
+            s[3][l] = 60.0 * (x + 0.5);
+            s[4][l] = 2.0 * x;
+            s[5][l] = -x;
+            flow[0][l] = 0.05 * x;
+            flow[1][l] = -0.02;
+            t[l] = 100.0 * l as f64;
+        }
+        let mut block = [[0.0; LANES]; 6];
+        auv.derivatives_block(&c, &s, &flow, &t, &mut block);
+        for l in 0..LANES {
+            let scalar = auv.derivatives(
+                &c.lane(l),
+                &[s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]],
+                &[flow[0][l], flow[1][l]],
+                t[l],
+            );
+            for i in 0..6 {
+                assert_eq!(
+                    block[i][l].to_bits(),
+                    scalar[i].to_bits(),
+                    "setup {setup} lane {l} component {i}"
+                );
+            }
+        }
+    }
+}
