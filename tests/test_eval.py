@@ -122,3 +122,21 @@ def test_cli_eval_writes_json_and_csv(tmp_path, capsys):
     assert {r["policy"] for r in doc["results"]} == {"lqr", "pid"}
     assert (tmp_path / "plots" / "trace_noise_free.png").exists()
     assert main(["eval", "--policy", "nope", "--episodes", "1", "--no-progress"]) == 2
+
+
+def test_full_suite_of_the_baselines_is_fast_and_complete(tmp_path, capsys):
+    # The issue's acceptance: `vbs-gym eval --policy lqr --policy lqg --policy pid` runs the
+    # whole suite in under 2 minutes, and its JSON has every metric.
+    import time
+
+    path = tmp_path / "suite.json"
+    t0 = time.perf_counter()
+    assert main(["eval", "--policy", "lqr", "--policy", "lqg", "--policy", "pid", "--json", str(path), "--no-progress"]) == 0
+    wall = time.perf_counter() - t0
+    assert wall < 120.0, wall
+    doc = json.loads(path.read_text())
+    assert len(doc["results"]) == 3 * len(SCENARIOS)
+    for row in doc["results"]:
+        assert ISSUE_METRICS <= set(row)
+    # (LQG against LQR on depth RMSE with noise is reported in docs/baselines.md, not asserted.)
+    assert "wall time" in capsys.readouterr().out
