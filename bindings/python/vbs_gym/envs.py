@@ -31,6 +31,27 @@ _COMMON_ARGS = """\
       horizon; pass ``max_episode_steps=...`` to ``gym.make`` with a longer ``episode.max_time``.
 """
 
+_ERRORS = """\
+    ## Errors
+
+    Every error derives from :class:`vbs_gym.VBSGymError`, and nothing changes when one is
+    raised (the environment steps on as if the call had not been made):
+
+    * :class:`vbs_gym.ParameterError` (``ValueError``): an unknown or invalid parameter, an
+      unreadable parameter file, or a bad keyword value (``target_depth``, ``obs_mode``...).
+    * :class:`vbs_gym.UnknownArgumentError` (``TypeError``): an unknown keyword argument.
+    * :class:`vbs_gym.ActionError` (``ValueError``): a NaN or infinite action.
+    * :class:`vbs_gym.ShapeError` (``ValueError``): an action (or reset mask, or seed list) of
+      the wrong shape or length.
+    * :class:`vbs_gym.DTypeError` (``TypeError``): an action array that is not float32 or
+      float64 (int, bool, object, complex...), a list holding non-numbers, or a
+      ``reset_mask`` that is not a NumPy bool array.
+    * :class:`vbs_gym.OptionError` (``ValueError``): a ``reset_mask`` that selects no
+      environment, a bad ``render_mode``, ``autoreset_mode``, ``num_envs`` or ``threads``.
+    * :class:`vbs_gym.ResetNeeded` (``RuntimeError``): ``step()`` before ``reset()``, or
+      stepping a finished environment with ``autoreset_mode="disabled"``.
+"""
+
 
 class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata = {"render_modes": list(_config.RENDER_MODES), "render_fps": _common.RENDER_FPS}
@@ -345,5 +366,5 @@ class VBSBuoyEnv(_VBSEnv):
         )
 
 
-VBSHoverEnv.__doc__ = VBSHoverEnv.__doc__.replace("{args}", _COMMON_ARGS)
-VBSBuoyEnv.__doc__ = VBSBuoyEnv.__doc__.replace("{args}", _COMMON_ARGS)
+VBSHoverEnv.__doc__ = VBSHoverEnv.__doc__.replace("{args}", _COMMON_ARGS + "\n" + _ERRORS)
+VBSBuoyEnv.__doc__ = VBSBuoyEnv.__doc__.replace("{args}", _COMMON_ARGS + "\n" + _ERRORS)

@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _common, _config, _core
 from ._core import OptionError, ResetNeeded
-from .envs import _COMMON_ARGS
+from .envs import _COMMON_ARGS, _ERRORS
 
 _VECTOR_ARGS = """\
     The vector environment adds:
@@ -31,14 +31,17 @@ _VECTOR_ARGS = """\
 
 
 def _autoreset_mode(mode: Any) -> AutoresetMode:
+    """An AutoresetMode from itself or a name: "NextStep", "next_step", "SAME_STEP"..."""
     if isinstance(mode, AutoresetMode):
         return mode
-    try:
-        return AutoresetMode(mode)
-    except ValueError:
-        raise OptionError(
-            f"autoreset_mode must be one of {[m.value for m in AutoresetMode]} or an AutoresetMode, got {mode!r}"
-        ) from None
+    if isinstance(mode, str):
+        key = mode.replace("_", "").replace("-", "").lower()
+        for m in AutoresetMode:
+            if key in (m.value.lower(), m.name.replace("_", "").lower()):
+                return m
+    raise OptionError(
+        f"autoreset_mode must be an AutoresetMode or one of 'next_step', 'same_step', 'disabled', got {mode!r}"
+    )
 
 
 class _VBSVectorEnv(gym.vector.VectorEnv):
@@ -272,7 +275,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
 class VBSHoverVectorEnv(_VBSVectorEnv):
     __doc__ = "Native vector environment of VBSHover-v0 (the batched Rust core).\n\n" + (
         "    Same dynamics, spaces, rewards and keyword arguments as :class:`vbs_gym.VBSHoverEnv`\n"
-        "    (one row per environment).\n\n    ## Arguments\n\n" + _COMMON_ARGS + "\n" + _VECTOR_ARGS
+        "    (one row per environment).\n\n    ## Arguments\n\n" + _COMMON_ARGS + "\n" + _VECTOR_ARGS + "\n" + _ERRORS
     )
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
@@ -330,6 +333,8 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
         + _COMMON_ARGS
         + "\n"
         + _VECTOR_ARGS
+        + "\n"
+        + _ERRORS
     )
     _vehicle = "buoy"
     _env_name = "VBSBuoy-v0"
