@@ -11,9 +11,15 @@ observations::
     envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=16, sensor_noise=False)
     policy = LQR(envs)                      # or LQR(num_envs=16, sensor_noise=False)
     obs, info = envs.reset(seed=0)
-    for _ in range(1200):
+    restarted = np.zeros(16, dtype=bool)
+    for _ in range(3000):
         obs, reward, terminated, truncated, info = envs.step(policy(obs))
-        policy.reset(terminated | truncated)  # forget the state of restarted episodes
+        # Gymnasium's default (next-step) autoreset: the step after an episode ends resets
+        # that env and returns its first observation; forget its state before acting on it.
+        policy.reset(restarted)
+        restarted = terminated | truncated
+
+(With SB3's same-step reset, ``policy.predict(obs, episode_start=dones)`` does the same.)
 
 - :class:`LQR`: eq. 38 of the paper, ``Q = diag(2, 3, 1, 1, 0.9, 0.9) 1e3``, ``R = diag(60,
   60)``, on the linearisation about neutral hover at the target depth, state
