@@ -335,3 +335,33 @@ def test_params_json_round_trip_is_used():
     b = LQR().design["a"]
     assert not np.array_equal(a, b)
     assert json.loads(_core.resolve_params(json.dumps({"mass": {"cg_z": 0.02}}), "auv"))["mass"]["cg_z"] == 0.02
+
+
+def test_reset_on_the_autoreset_step_restarts_the_policy_cleanly():
+    # The docstring's loop: with next-step autoreset, resetting the policy on the step that
+    # reset the env makes the second episode's commands those of a fresh policy and env.
+    steps = 40
+    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1, max_episode_steps=steps)
+    pol = LQG(envs)
+    obs, _ = envs.reset(seed=3)
+    restarted = np.zeros(1, dtype=bool)
+    second = []
+    for k in range(2 * steps + 1):
+        a = pol(obs)
+        if k > steps:
+            second.append(a.copy())
+        obs, _, term, trunc, _ = envs.step(a)
+        pol.reset(restarted)
+        restarted = term | trunc
+    # The fresh run: the second episode continues env 0's stream (no new seed).
+    fresh_env = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1, max_episode_steps=steps)
+    fresh = LQG(fresh_env)
+    fobs, _ = fresh_env.reset(seed=3)
+    for _ in range(steps):
+        fobs, *_ = fresh_env.step(fresh(fobs))
+    fobs, _ = fresh_env.reset()
+    fresh.reset()
+    for k in range(steps):
+        a = fresh(fobs)
+        assert np.array_equal(a, second[k]), k
+        fobs, *_ = fresh_env.step(a)
