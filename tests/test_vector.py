@@ -187,3 +187,22 @@ def test_registered_horizons_match_the_core():
     flags = [env.step(np.zeros(1, np.float32))[3] for _ in range(5)]
     assert flags == [False] * 4 + [True]
     assert vbs_gym.VBSBuoyVectorEnv(2).max_episode_steps == 300
+
+
+@pytest.mark.parametrize("env_id", ["VBSHover-v0", "VBSBuoy-v0", "VBSBuoySea-v0"])
+def test_time_limit_and_core_truncate_on_the_same_step(env_id):
+    """The registered max_episode_steps (gym.make's TimeLimit) is the core's own horizon."""
+    wrapped = gym.make(env_id, sensor_noise=False)
+    bare = wrapped.unwrapped  # the core alone, no TimeLimit
+    other = gym.make(env_id, sensor_noise=False).unwrapped
+    horizon = gym.spec(env_id).max_episode_steps
+    tanks = wrapped.action_space.shape[0]
+    wrapped.reset(seed=0)
+    other.reset(seed=0)
+    a = np.full(tanks, -1.0, np.float32)  # stay at the surface: no termination
+    for t in range(1, horizon + 1):
+        _, _, term, trunc, _ = wrapped.step(a)
+        _, _, term_b, trunc_b, _ = other.step(a)
+        assert not term and not term_b
+        assert trunc == trunc_b == (t == horizon), (t, trunc, trunc_b)
+    assert bare.max_episode_steps == horizon
