@@ -29,6 +29,14 @@ pub const DEFAULT_PROCESS_NOISE: [f64; NX] = [2.0e-3, 2.0e-4, 1.0e-5, 1.0e-4, 1.
 /// Smallest measurement sigma the filter assumes (when the sensors are off), per state.
 const MEASUREMENT_FLOOR: [f64; NX] = [1.0e-5, 1.0e-6, 1.0e-6, 1.0e-5, 1.0e-5, 1.0e-5];
 
+/// The depth a design linearises at: the target depth, or the middle of a target range.
+pub fn design_depth(params: &Params) -> f64 {
+    match params.episode.target_depth_range {
+        Some([lo, hi]) => 0.5 * (lo + hi),
+        None => params.episode.target_depth,
+    }
+}
+
 pub(crate) type Mat6 = [[f64; NX]; NX];
 pub(crate) type Gain = [[f64; NX]; NU];
 

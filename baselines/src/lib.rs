@@ -20,6 +20,6 @@ pub mod policy;
 pub mod riccati;
 pub mod sim;
 
-pub use design::{KalmanDesign, LqrDesign, DEFAULT_PROCESS_NOISE, PAPER_Q, PAPER_R};
+pub use design::{design_depth, KalmanDesign, LqrDesign, DEFAULT_PROCESS_NOISE, PAPER_Q, PAPER_R};
 pub use error::{Error, Result};
 pub use policy::{LqgPolicy, LqrMode, LqrPolicy, ObsScales, PidGains, PidPolicy, Policy};

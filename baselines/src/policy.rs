@@ -2,7 +2,7 @@
 //! them) to a batch of pump commands (n x 2, in [-1, 1]) without allocating, and keeps its
 //! per-environment state (the Kalman estimate, the PID integrators) in arrays reset by mask.
 
-use crate::design::{Gain, KalmanDesign, LqrDesign, Mat6, NU, NX};
+use crate::design::{design_depth, Gain, KalmanDesign, LqrDesign, Mat6, NU, NX};
 use crate::error::{Error, Result};
 use env_core::params::{Params, Vehicle};
 use env_core::AUV_OBS_DIM;
@@ -197,7 +197,7 @@ impl LqrPolicy {
 
     /// The paper's weights at the parameters' target depth and control period.
     pub fn paper(params: &Params, num_envs: usize) -> Result<Self> {
-        let d = LqrDesign::paper(params, params.episode.target_depth)?;
+        let d = LqrDesign::paper(params, design_depth(params))?;
         Self::new(params, d, LqrMode::Digital, num_envs)
     }
 
@@ -271,7 +271,7 @@ impl LqgPolicy {
 
     /// The paper's LQR with the default Kalman filter of the parameters' sensor model.
     pub fn paper(params: &Params, num_envs: usize) -> Result<Self> {
-        let d = LqrDesign::paper(params, params.episode.target_depth)?;
+        let d = LqrDesign::paper(params, design_depth(params))?;
         let kf = KalmanDesign::default_for(&d, params)?;
         Self::new(params, d, kf, LqrMode::Digital, num_envs)
     }
@@ -482,7 +482,7 @@ impl PidPolicy {
         check_auv(params)?;
         check_num_envs(num_envs)?;
         gains.validate()?;
-        let equilibrium = env_core::linearize(params, params.episode.target_depth)?.equilibrium;
+        let equilibrium = env_core::linearize(params, design_depth(params))?.equilibrium;
         Ok(PidPolicy {
             gains,
             scales: ObsScales::new(params),

@@ -8,7 +8,7 @@ use numpy::ndarray::{Array1, Array2};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use vbs_baselines::design::{measurement_noise as sensor_noise, KalmanDesign, LqrDesign, NU};
+use vbs_baselines::design::{design_depth, measurement_noise as sensor_noise, KalmanDesign, LqrDesign, NU};
 use vbs_baselines::nalgebra::DMatrix;
 use vbs_baselines::policy::{LqgPolicy, LqrMode, LqrPolicy, PidGains, PidPolicy, Policy};
 use vbs_baselines::{riccati, Error as BlError, DEFAULT_PROCESS_NOISE, PAPER_Q, PAPER_R};
@@ -210,11 +210,7 @@ fn kalman_dict<'py>(py: Python<'py>, k: &KalmanDesign) -> PyResult<Bound<'py, Py
 }
 
 fn design_target(p: &env_core::Params, target_depth: Option<f64>) -> f64 {
-    match (target_depth, p.episode.target_depth_range) {
-        (Some(t), _) => t,
-        (None, Some([lo, hi])) => 0.5 * (lo + hi),
-        (None, None) => p.episode.target_depth,
-    }
+    target_depth.unwrap_or_else(|| design_depth(p))
 }
 
 /// The paper's LQR design (or other diagonal weights) as a dict of arrays.
