@@ -345,7 +345,7 @@ def reproduce(out: str | os.PathLike = "docs/reproduction", horizon: float | Non
     axes[0].set(xlabel="time (s)", ylabel="heave velocity (m/s)", title="Fig. 5A: stand-alone VBS at sea")
     axes[1].set(xlabel="time (s)", ylabel="depth (m)", title="Fig. 5B")
     axes[2].axhline(2.5, color="k", lw=0.8, ls="--")
-    axes[2].set(xlabel="time (s)", ylabel="depth (m)", title="Fig. 6B: tank test, expel from 2.0 m (dashed: 2.5 m floor)")
+    axes[2].set(xlabel="time (s)", ylabel="depth (m)", title="Fig. 6B: expel from 2.0 m (dashed: tank floor)")
     for ax in axes[1:]:
         ax.invert_yaxis()
     for ax in axes:
