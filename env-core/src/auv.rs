@@ -184,6 +184,7 @@ impl Dynamics for Auv {
         flow: &[Lanes; 2],
         t: &Lanes,
         out: &mut [Lanes; 6],
+        count: usize,
     ) {
         let g = self.water.gravity;
         let d = &self.derivatives;
@@ -192,21 +193,21 @@ impl Dynamics for Auv {
         let weight = self.mass * g;
         let mut sin_t = [0.0; LANES];
         let mut cos_t = [0.0; LANES];
-        for l in 0..LANES {
+        for l in 0..count {
             (sin_t[l], cos_t[l]) = crate::trig::sincos(s[THETA][l]);
         }
         let mut rho = [0.0; LANES];
         let mut volume = [0.0; LANES];
         let mut w_r = [0.0; LANES];
-        for l in 0..LANES {
+        for l in 0..count {
             rho[l] = self.water.density(c.water_density[l], s[Z][l]);
             volume[l] = self.water.volume(self.geometry.volume, c.water_density[l], s[Z][l]);
             w_r[l] = s[W][l] - self.water.current(&c.lane(l), t[l]);
         }
         let mut drag_f = [0.0; LANES];
         let mut drag_m = [0.0; LANES];
-        self.drag.integrals_block(&w_r, &s[Q], &mut drag_f, &mut drag_m);
-        for l in 0..LANES {
+        self.drag.integrals_block(&w_r, &s[Q], &mut drag_f, &mut drag_m, count);
+        for l in 0..count {
             let (w, q) = (s[W][l], s[Q][l]);
             let buoyancy = rho[l] * g * volume[l];
             let net_weight = g * (self.mass - rho[l] * volume[l]);

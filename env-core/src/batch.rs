@@ -833,6 +833,8 @@ fn step_block<D: Dynamics>(
         t0[l] = ln.steps * p.timing.control_period;
         lane[l] = ln;
     }
+    // The physics runs over lanes 0..count only: a lone environment costs one lane, not a block.
+    let count = run.iter().rposition(|&r| r).map_or(0, |l| l + 1);
     let (start_state, start_pumps) = (s, pumps);
     let mut energy = [0.0; BLOCK];
     for j in 0..k.substeps {
@@ -859,7 +861,7 @@ fn step_block<D: Dynamics>(
                 energy[l] += k.pump.power(flow[tank][l], pressure, ln.water_density) * dt;
             }
         }
-        rk4_block(k.dynamics, &c, &mut s, &flow, &t, dt, cap);
+        rk4_block(k.dynamics, &c, &mut s, &flow, &t, dt, cap, count);
     }
     for l in 0..BLOCK {
         if !run[l] {

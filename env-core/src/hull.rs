@@ -190,19 +190,19 @@ impl DragTable {
     /// [`DragTable::integrals`] for every lane of a block, in loops the compiler vectorises
     /// (the table reads are a gather; the rest is lane-parallel arithmetic).
     #[inline(always)]
-    pub fn integrals_block(&self, w_r: &Lanes, q: &Lanes, force: &mut Lanes, moment: &mut Lanes) {
+    pub fn integrals_block(&self, w_r: &Lanes, q: &Lanes, force: &mut Lanes, moment: &mut Lanes, count: usize) {
         let last = (self.nodes.len() - 1) as f64;
         let mut qe = [0.0; LANES];
         let mut u = [0.0; LANES];
         let mut j = [0i32; LANES];
-        for l in 0..LANES {
+        for l in 0..count {
             qe[l] = if q[l] == 0.0 { f64::MIN_POSITIVE } else { q[l] };
             u[l] = ((w_r[l] / qe[l] - self.x_min) * self.inv_step).clamp(0.0, last);
             j[l] = (u[l] as i32).min(self.nodes.len() as i32 - 2);
         }
         let mut n0 = [[0.0; LANES]; 8];
         let mut n1 = [[0.0; LANES]; 8];
-        for l in 0..LANES {
+        for l in 0..count {
             // SAFETY: 0 <= j <= len - 2 (u is clamped to [0, len - 1] and j capped), so j and
             // j + 1 index the table.
             let (a, b) = unsafe {
@@ -216,7 +216,7 @@ impl DragTable {
                 n1[k][l] = b[k];
             }
         }
-        for l in 0..LANES {
+        for l in 0..count {
             let t = u[l] - j[l] as f64;
             let t2 = t * t;
             let t3 = t2 * t;

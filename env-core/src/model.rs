@@ -144,7 +144,7 @@ pub trait Dynamics: Sync + Send {
     /// ds/dt at state s, time t, with the pump flows (kg/s) held.
     fn derivatives(&self, c: &Conditions, s: &State, flow: &[f64; 2], t: f64) -> State;
 
-    /// The derivatives of every lane of a block, state-major (`s[W][lane]`). The body is the
+    /// The derivatives of lanes `0..count` of a block, state-major (`s[W][lane]`). The body is the
     /// scalar model, inlined and free of branches and calls, so the loop over lanes vectorises.
     #[inline(always)]
     fn derivatives_block(
@@ -154,8 +154,9 @@ pub trait Dynamics: Sync + Send {
         flow: &[Lanes; 2],
         t: &Lanes,
         out: &mut [Lanes; 6],
+        count: usize,
     ) {
-        for l in 0..LANES {
+        for l in 0..count {
             let d = self.derivatives(
                 &c.lane(l),
                 &[s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]],
@@ -169,8 +170,9 @@ pub trait Dynamics: Sync + Send {
     }
 }
 
-/// [`rk4_step`] for every lane of a block at once, with the same arithmetic lane by lane.
+/// [`rk4_step`] for lanes `0..count` of a block at once, with the same arithmetic lane by lane.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn rk4_block<D: Dynamics>(
     d: &D,
     c: &BlockConditions,
@@ -179,6 +181,7 @@ pub fn rk4_block<D: Dynamics>(
     t: &Lanes,
     dt: f64,
     cap: f64,
+    count: usize,
 ) {
     let mut k1 = [[0.0; LANES]; 6];
     let mut k2 = k1;
@@ -186,37 +189,37 @@ pub fn rk4_block<D: Dynamics>(
     let mut k4 = k1;
     let mut tmp = k1;
     let mut tt = [0.0; LANES];
-    d.derivatives_block(c, s, flow, t, &mut k1);
-    for l in 0..LANES {
+    d.derivatives_block(c, s, flow, t, &mut k1, count);
+    for l in 0..count {
         tt[l] = t[l] + 0.5 * dt;
     }
     for i in 0..6 {
-        for l in 0..LANES {
+        for l in 0..count {
             tmp[i][l] = s[i][l] + 0.5 * dt * k1[i][l];
         }
     }
-    d.derivatives_block(c, &tmp, flow, &tt, &mut k2);
+    d.derivatives_block(c, &tmp, flow, &tt, &mut k2, count);
     for i in 0..6 {
-        for l in 0..LANES {
+        for l in 0..count {
             tmp[i][l] = s[i][l] + 0.5 * dt * k2[i][l];
         }
     }
-    d.derivatives_block(c, &tmp, flow, &tt, &mut k3);
+    d.derivatives_block(c, &tmp, flow, &tt, &mut k3, count);
     for i in 0..6 {
-        for l in 0..LANES {
+        for l in 0..count {
             tmp[i][l] = s[i][l] + dt * k3[i][l];
         }
     }
-    for l in 0..LANES {
+    for l in 0..count {
         tt[l] = t[l] + dt;
     }
-    d.derivatives_block(c, &tmp, flow, &tt, &mut k4);
+    d.derivatives_block(c, &tmp, flow, &tt, &mut k4, count);
     for i in 0..6 {
-        for l in 0..LANES {
+        for l in 0..count {
             s[i][l] += dt / 6.0 * (k1[i][l] + 2.0 * k2[i][l] + 2.0 * k3[i][l] + k4[i][l]);
         }
     }
-    for l in 0..LANES {
+    for l in 0..count {
         s[M1][l] = s[M1][l].clamp(-cap, cap);
         s[M2][l] = s[M2][l].clamp(-cap, cap);
         let surfaced = s[Z][l] <= 0.0;

@@ -271,7 +271,7 @@ fn block_derivatives_equal_the_scalar_model_lane_by_lane() {
             t[l] = 100.0 * l as f64;
         }
         let mut block = [[0.0; LANES]; 6];
-        auv.derivatives_block(&c, &s, &flow, &t, &mut block);
+        auv.derivatives_block(&c, &s, &flow, &t, &mut block, LANES);
         for l in 0..LANES {
             let scalar = auv.derivatives(
                 &c.lane(l),
