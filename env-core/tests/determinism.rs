@@ -143,3 +143,51 @@ fn bad_actions_are_refused_and_change_nothing() {
     assert!(env.step(&a[..5], out.buffers()).is_err());
     assert_eq!(env.snapshot(), before, "a refused step must not touch the state");
 }
+
+#[test]
+fn a_masked_step_leaves_inactive_environments_and_their_rows_untouched() {
+    let n = 20;
+    let seeds: Vec<Option<u64>> = (0..n as u64).map(|i| Some(40 + i)).collect();
+    let make = || {
+        let mut env = BatchEnv::new(noisy_params(), n, 0).unwrap();
+        let mut obs = vec![0.0; n * env.obs_dim()];
+        env.reset(&vec![true; n], &seeds, &mut obs).unwrap();
+        env
+    };
+    let (mut masked, mut full) = (make(), make());
+    let mut out_m = StepOutput::new(&masked);
+    let mut out_f = StepOutput::new(&full);
+    let active: Vec<bool> = (0..n).map(|i| i % 3 != 1).collect();
+    for k in 0..15 {
+        out_m.reward.iter_mut().for_each(|r| *r = 12345.0);
+        let before: Vec<_> = (0..n).map(|i| masked.state(i).unwrap()).collect();
+        masked
+            .step_where(&actions(n, k), Some(&active), out_m.buffers())
+            .unwrap();
+        full.step(&actions(n, k), out_f.buffers()).unwrap();
+        for i in 0..n {
+            if active[i] {
+                assert_eq!(out_m.reward[i].to_bits(), out_f.reward[i].to_bits(), "env {i}");
+                assert_eq!(out_m.obs[9 * i..9 * i + 9], out_f.obs[9 * i..9 * i + 9]);
+            } else {
+                assert_eq!(masked.state(i).unwrap(), before[i], "inactive env {i} moved");
+                assert_eq!(out_m.reward[i], 12345.0, "inactive env {i}'s row was written");
+            }
+        }
+    }
+    // The inactive environments' streams did not advance: stepped now, they match a fresh
+    // twin stepped the same number of times it was active (zero).
+    let mut twin = make();
+    let mut out_t = StepOutput::new(&twin);
+    let only_inactive: Vec<bool> = active.iter().map(|a| !a).collect();
+    masked
+        .step_where(&actions(n, 99), Some(&only_inactive), out_m.buffers())
+        .unwrap();
+    twin.step(&actions(n, 99), out_t.buffers()).unwrap();
+    for i in (0..n).filter(|&i| !active[i]) {
+        assert_eq!(out_m.obs[9 * i..9 * i + 9], out_t.obs[9 * i..9 * i + 9], "env {i}");
+    }
+    assert!(masked
+        .step_where(&actions(n, 0), Some(&[true; 3]), out_m.buffers())
+        .is_err());
+}
