@@ -7,6 +7,7 @@ use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use std::sync::{Mutex, MutexGuard, TryLockError};
 
 /// The defaults a parameter file is read over: "auv", "buoy" (tank test) or "buoy_sea".
 pub fn base_params(base: &str) -> PyResult<Params> {
@@ -35,8 +36,21 @@ pub fn params_from(params_json: Option<&str>, base: &str) -> PyResult<Params> {
 /// `params_json` is a whole or partial parameter document (JSON text) read over the defaults
 /// named by `base` ("auv", "buoy" or "buoy_sea"). Environment i starts on the stream of seed
 /// `seed + i`. Every method returns fresh NumPy arrays.
-#[pyclass(module = "vbs_gym._core", name = "BatchEnv")]
+///
+/// One batch must not be used from two threads at once: a call made while another thread is
+/// inside a method of the same batch (a step or reset runs without the GIL) raises
+/// `ConcurrentUseError` and changes nothing. Separate batches step in parallel freely.
+#[pyclass(module = "vbs_gym._core", name = "BatchEnv", frozen)]
 pub struct BatchEnv {
+    /// The core and its latest observations; the lock is only ever tried, never waited for.
+    shared: Mutex<Shared>,
+    num_envs: usize,
+    obs_dim: usize,
+    tanks: usize,
+    vehicle: &'static str,
+}
+
+struct Shared {
     inner: CoreBatch,
     /// The latest observation of every environment (n x obs_dim).
     obs: Vec<f32>,
@@ -45,9 +59,41 @@ pub struct BatchEnv {
 impl BatchEnv {
     fn from_core(inner: CoreBatch) -> Self {
         let obs = vec![0.0; inner.num_envs() * inner.obs_dim()];
-        BatchEnv { inner, obs }
+        BatchEnv::from_shared(Shared { inner, obs })
     }
 
+    fn from_shared(shared: Shared) -> Self {
+        let inner = &shared.inner;
+        BatchEnv {
+            num_envs: inner.num_envs(),
+            obs_dim: inner.obs_dim(),
+            tanks: inner.tanks(),
+            vehicle: match inner.params().vehicle {
+                Vehicle::Auv => "auv",
+                Vehicle::Buoy => "buoy",
+            },
+            shared: Mutex::new(shared),
+        }
+    }
+
+    /// The core, or `ConcurrentUseError` if another thread is using it right now.
+    fn lock(&self) -> PyResult<MutexGuard<'_, Shared>> {
+        match self.shared.try_lock() {
+            Ok(g) => Ok(g),
+            // Panics are caught inside the lock (`guard`), so this is not expected; the data
+            // is consistent either way (every core call validates before it changes anything).
+            Err(TryLockError::Poisoned(p)) => Ok(p.into_inner()),
+            Err(TryLockError::WouldBlock) => Err(err(
+                Kind::Busy,
+                "this environment is in use by another thread (a step or reset is running); one \
+                 environment cannot be used from two threads at once: give each thread its own \
+                 environment, or serialise the calls with a lock",
+            )),
+        }
+    }
+}
+
+impl Shared {
     fn obs_array<'py>(&self, py: Python<'py>, data: Vec<f32>) -> Bound<'py, PyArray2<f32>> {
         let shape = (self.inner.num_envs(), self.inner.obs_dim());
         PyArray2::from_owned_array(py, Array2::from_shape_vec(shape, data).expect("obs length"))
@@ -136,45 +182,43 @@ impl BatchEnv {
     /// Number of environments.
     #[getter]
     fn num_envs(&self) -> usize {
-        self.inner.num_envs()
+        self.num_envs
     }
 
     /// Observation length per environment (9 for the AUV, 5 for the buoy).
     #[getter]
     fn obs_dim(&self) -> usize {
-        self.inner.obs_dim()
+        self.obs_dim
     }
 
     /// Pumps (and tanks) per environment: 2 for the AUV, 1 for the buoy.
     #[getter]
     fn tanks(&self) -> usize {
-        self.inner.tanks()
+        self.tanks
     }
 
     /// "auv" or "buoy".
     #[getter]
     fn vehicle(&self) -> &'static str {
-        match self.inner.params().vehicle {
-            Vehicle::Auv => "auv",
-            Vehicle::Buoy => "buoy",
-        }
+        self.vehicle
     }
 
     /// Worker threads used by `step` (results do not depend on it).
     #[getter]
-    fn get_threads(&self) -> usize {
-        self.inner.threads()
+    fn get_threads(&self) -> PyResult<usize> {
+        Ok(self.lock()?.inner.threads())
     }
 
     #[setter]
-    fn set_threads(&mut self, threads: usize) -> PyResult<()> {
-        lift(guard(|| self.inner.set_threads(threads)))
+    fn set_threads(&self, threads: usize) -> PyResult<()> {
+        let mut g = self.lock()?;
+        lift(guard(|| g.inner.set_threads(threads)))
     }
 
     /// The whole parameter tree in use, as JSON text.
     #[getter]
-    fn params_json(&self) -> String {
-        self.inner.params().to_json()
+    fn params_json(&self) -> PyResult<String> {
+        Ok(self.lock()?.inner.params().to_json())
     }
 
     /// Reset the environments selected by `mask` (a bool array or list of length num_envs;
@@ -183,19 +227,19 @@ impl BatchEnv {
     /// latest observation) and the reset state as info arrays.
     #[pyo3(signature = (mask=None, seeds=None))]
     fn reset<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         mask: Option<&Bound<'py, PyAny>>,
         seeds: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
-        let n = self.inner.num_envs();
+        let n = self.num_envs;
         let mask = convert::mask(mask, n)?;
         let seeds = convert::seeds(seeds, n)?;
-        let inner = &mut self.inner;
-        let obs = &mut self.obs;
+        let mut g = self.lock()?;
+        let Shared { inner, obs } = &mut *g;
         lift(py.detach(|| guard(|| inner.reset(&mask, &seeds, obs))))?;
-        let info = self.reset_info(py, &mask)?;
-        Ok((self.obs_array(py, self.obs.clone()), info))
+        let info = g.reset_info(py, &mask)?;
+        Ok((g.obs_array(py, g.obs.clone()), info))
     }
 
     /// Step every environment by one control period. `actions`: float32/float64 array of shape
@@ -203,27 +247,30 @@ impl BatchEnv {
     /// [-1, 1] are clipped, NaN or infinite ones raise ActionError before anything changes.
     /// With `active` (bool array or list), only those environments advance; the others keep
     /// their state, stream and latest observation, and get zeros in the other outputs.
-    /// Returns `(obs, reward, terminated, truncated, info)`.
+    /// Returns `(obs, reward, terminated, truncated, info)`. An environment whose physics went
+    /// non-finite in this step is kept at its last finite state and terminated; `faults()`
+    /// tells which.
     #[pyo3(signature = (actions, active=None))]
     #[allow(clippy::type_complexity)]
     fn step<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         actions: &Bound<'py, PyAny>,
         active: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let n = self.inner.num_envs();
-        let tanks = self.inner.tanks();
+        let n = self.num_envs;
+        let tanks = self.tanks;
         let actions = convert::actions(actions, n, tanks)?;
         let active = match active.filter(|a| !a.is_none()) {
             None => None,
             Some(a) => Some(convert::active(a, n)?),
         };
-        let mut out = StepOutput::new(&self.inner);
-        out.obs.copy_from_slice(&self.obs);
-        let inner = &mut self.inner;
+        let mut g = self.lock()?;
+        let mut out = StepOutput::new(&g.inner);
+        out.obs.copy_from_slice(&g.obs);
+        let inner = &mut g.inner;
         lift(py.detach(|| guard(|| inner.step_where(&actions, active.as_deref(), out.buffers()))))?;
-        self.obs.copy_from_slice(&out.obs);
+        g.obs.copy_from_slice(&out.obs);
         let StepOutput {
             obs,
             reward,
@@ -246,15 +293,15 @@ impl BatchEnv {
         info.set_item("heave_velocity", PyArray1::from_vec(py, heave_velocity))?;
         info.set_item("pitch", PyArray1::from_vec(py, pitch))?;
         info.set_item("pitch_rate", PyArray1::from_vec(py, pitch_rate))?;
-        info.set_item("ballast", self.per_tank(py, ballast))?;
-        info.set_item("pump_flow", self.per_tank(py, pump_flow))?;
+        info.set_item("ballast", g.per_tank(py, ballast))?;
+        info.set_item("pump_flow", g.per_tank(py, pump_flow))?;
         info.set_item("step_energy", PyArray1::from_vec(py, step_energy))?;
         info.set_item("depth_error", PyArray1::from_vec(py, depth_error))?;
         info.set_item("reward_depth", PyArray1::from_vec(py, reward_depth))?;
         info.set_item("reward_energy", PyArray1::from_vec(py, reward_energy))?;
         info.set_item("reward_pitch", PyArray1::from_vec(py, reward_pitch))?;
         let items: [Bound<'py, PyAny>; 5] = [
-            self.obs_array(py, obs).into_any(),
+            g.obs_array(py, obs).into_any(),
             PyArray1::from_vec(py, reward).into_any(),
             PyArray1::from_vec(py, terminated).into_any(),
             PyArray1::from_vec(py, truncated).into_any(),
@@ -263,60 +310,77 @@ impl BatchEnv {
         PyTuple::new(py, items)
     }
 
+    /// Which environments' latest step went non-finite (a fresh bool array of num_envs). Such
+    /// an environment kept its last finite state and its episode terminated; a reset clears
+    /// the flag.
+    fn faults<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let g = self.lock()?;
+        let mut v = vec![false; self.num_envs];
+        g.inner.faults(&mut v).map_err(from_core)?;
+        Ok(PyArray1::from_vec(py, v))
+    }
+
     /// The latest observation of every environment (a fresh copy).
-    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        self.obs_array(py, self.obs.clone())
+    fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let g = self.lock()?;
+        Ok(g.obs_array(py, g.obs.clone()))
     }
 
     /// The true plant state of environment i: [w, q, theta, z, m1, m2].
     fn state<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let i = self.index(i)?;
-        let s = self.inner.state(i).map_err(from_core)?;
+        let g = self.lock()?;
+        let i = g.index(i)?;
+        let s = g.inner.state(i).map_err(from_core)?;
         Ok(PyArray1::from_slice(py, &s))
     }
 
     /// Overwrite the plant state of environment i ([w, q, theta, z, m1, m2]).
-    fn set_state(&mut self, i: usize, state: Vec<f64>) -> PyResult<()> {
-        let i = self.index(i)?;
+    fn set_state(&self, i: usize, state: Vec<f64>) -> PyResult<()> {
+        let mut g = self.lock()?;
+        let i = g.index(i)?;
         let s: [f64; 6] = state.as_slice().try_into().map_err(|_| {
             err(
                 Kind::Shape,
                 format!("state must have 6 values [w, q, theta, z, m1, m2], got {}", state.len()),
             )
         })?;
-        lift(guard(|| self.inner.set_state(i, s)))
+        lift(guard(|| g.inner.set_state(i, s)))
     }
 
     /// Target depth of each environment's episode (m).
     fn target_depths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = (0..self.inner.num_envs())
-            .map(|i| self.inner.target_depth(i).map_err(from_core))
+        let g = self.lock()?;
+        let v = (0..self.num_envs)
+            .map(|i| g.inner.target_depth(i).map_err(from_core))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(PyArray1::from_vec(py, v))
     }
 
     /// Elapsed episode time of each environment (s).
     fn times<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = (0..self.inner.num_envs())
-            .map(|i| self.inner.time(i).map_err(from_core))
+        let g = self.lock()?;
+        let v = (0..self.num_envs)
+            .map(|i| g.inner.time(i).map_err(from_core))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(PyArray1::from_vec(py, v))
     }
 
     /// Pump energy used so far in each environment's episode (J).
     fn episode_energies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = (0..self.inner.num_envs())
-            .map(|i| self.inner.episode_energy(i).map_err(from_core))
+        let g = self.lock()?;
+        let v = (0..self.num_envs)
+            .map(|i| g.inner.episode_energy(i).map_err(from_core))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(PyArray1::from_vec(py, v))
     }
 
     /// Everything needed to continue bit-identically (state, parameters, random streams and
     /// the latest observations), as JSON text.
-    fn snapshot(&self) -> String {
-        let core = self.inner.snapshot();
-        let obs: Vec<f64> = self.obs.iter().map(|&x| x as f64).collect();
-        serde_json::json!({ "core": core, "obs": obs }).to_string()
+    fn snapshot(&self) -> PyResult<String> {
+        let g = self.lock()?;
+        let core = g.inner.snapshot();
+        let obs: Vec<f64> = g.obs.iter().map(|&x| x as f64).collect();
+        Ok(serde_json::json!({ "core": core, "obs": obs }).to_string())
     }
 
     /// Rebuild a batch from `snapshot()`.
@@ -338,38 +402,40 @@ impl BatchEnv {
             .collect::<Option<Vec<_>>>()
             .ok_or_else(|| err(Kind::Snapshot, "invalid snapshot: `obs` must hold numbers"))?;
         let inner = lift(py.detach(|| guard(|| CoreBatch::restore(&core))))?;
-        let mut b = BatchEnv::from_core(inner);
-        if obs.len() != b.obs.len() {
+        if obs.len() != inner.num_envs() * inner.obs_dim() {
             return Err(err(Kind::Snapshot, "invalid snapshot: `obs` length does not match"));
         }
-        b.obs = obs;
-        Ok(b)
+        Ok(BatchEnv::from_shared(Shared { inner, obs }))
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let restore = slf.get_type().getattr("restore")?;
-        let snap = slf.borrow().snapshot();
+        let snap = slf.get().snapshot()?;
         PyTuple::new(py, [restore, PyTuple::new(py, [snap])?.into_any()])
     }
 
-    fn __copy__(&self) -> Self {
-        BatchEnv {
-            inner: self.inner.clone(),
-            obs: self.obs.clone(),
-        }
+    fn __copy__(&self) -> PyResult<Self> {
+        let g = self.lock()?;
+        Ok(BatchEnv::from_shared(Shared {
+            inner: g.inner.clone(),
+            obs: g.obs.clone(),
+        }))
     }
 
-    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> PyResult<Self> {
         self.__copy__()
     }
 
     fn __repr__(&self) -> String {
+        // Never fails: the thread count is left out while another thread uses the batch.
+        let threads = match self.shared.try_lock() {
+            Ok(g) => format!(", threads={}", g.inner.threads()),
+            Err(_) => String::new(),
+        };
         format!(
-            "BatchEnv(vehicle={:?}, num_envs={}, threads={})",
-            self.vehicle(),
-            self.inner.num_envs(),
-            self.inner.threads()
+            "BatchEnv(vehicle={:?}, num_envs={}{threads})",
+            self.vehicle, self.num_envs
         )
     }
 }

@@ -9,6 +9,8 @@
 //! ├── OptionError(VBSGymError, ValueError)         bad call option (threads, mask, seed, state...)
 //! ├── SnapshotError(VBSGymError, ValueError)       a pickled state that cannot be restored
 //! ├── ResetNeeded(VBSGymError, RuntimeError)       stepping an environment that must be reset
+//! ├── NonFinitePhysicsError(VBSGymError, RuntimeError) the physics went non-finite (on_non_finite="raise")
+//! ├── ConcurrentUseError(VBSGymError, RuntimeError) one environment used from two threads at once
 //! ├── DTypeError(VBSGymError, TypeError)           wrong dtype (int, bool, object, complex...)
 //! └── UnknownArgumentError(VBSGymError, TypeError) unknown keyword argument
 //! ```
@@ -32,6 +34,8 @@ exceptions!(
     OPTION => "OptionError",
     SNAPSHOT => "SnapshotError",
     RESET => "ResetNeeded",
+    NON_FINITE => "NonFinitePhysicsError",
+    BUSY => "ConcurrentUseError",
     DTYPE => "DTypeError",
     ARGUMENT => "UnknownArgumentError",
 );
@@ -46,6 +50,8 @@ pub enum Kind {
     Option,
     Snapshot,
     Reset,
+    NonFinite,
+    Busy,
     DType,
     Argument,
 }
@@ -59,12 +65,14 @@ fn cell(kind: Kind) -> &'static PyOnceLock<Py<PyType>> {
         Kind::Option => &OPTION,
         Kind::Snapshot => &SNAPSHOT,
         Kind::Reset => &RESET,
+        Kind::NonFinite => &NON_FINITE,
+        Kind::Busy => &BUSY,
         Kind::DType => &DTYPE,
         Kind::Argument => &ARGUMENT,
     }
 }
 
-const DOCS: [(Kind, &str, &str); 9] = [
+const DOCS: [(Kind, &str, &str); 11] = [
     (
         Kind::Root,
         "VBSGymError",
@@ -101,6 +109,20 @@ const DOCS: [(Kind, &str, &str); 9] = [
         "An environment was stepped when it must be reset first.",
     ),
     (
+        Kind::NonFinite,
+        "NonFinitePhysicsError",
+        "The physics of an environment went non-finite (NaN or infinite) in a step, raised after \
+         the step with on_non_finite=\"raise\". The environment kept its last finite state and its \
+         episode terminated; the parameters (often a physics_step too large for them) are the \
+         usual cause.",
+    ),
+    (
+        Kind::Busy,
+        "ConcurrentUseError",
+        "An environment was used from two threads at once (one thread was inside a step or reset). \
+         Give each thread its own environment, or serialise the calls with a lock.",
+    ),
+    (
         Kind::DType,
         "DTypeError",
         "An input has the wrong dtype or element type (actions must be float32 or float64).",
@@ -120,7 +142,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     for (kind, name, doc) in DOCS {
         let bases = match kind {
             Kind::Root => PyTuple::new(py, [py.get_type::<PyException>()])?,
-            Kind::Reset => PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?,
+            Kind::Reset | Kind::NonFinite | Kind::Busy => {
+                PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?
+            }
             Kind::DType | Kind::Argument => PyTuple::new(py, [root(py)?, py.get_type::<PyTypeError>()])?,
             _ => PyTuple::new(py, [root(py)?, py.get_type::<PyValueError>()])?,
         };

@@ -11,7 +11,7 @@ sea), each with a native vector entry point over the batched Rust core::
 Errors derive from :class:`VBSGymError` (and from ``ValueError`` or ``TypeError`` where they
 fit): :class:`ParameterError`, :class:`ActionError`, :class:`ShapeError`,
 :class:`OptionError`, :class:`SnapshotError`, :class:`ResetNeeded`, :class:`DTypeError`,
-:class:`UnknownArgumentError`.
+:class:`UnknownArgumentError`, :class:`NonFinitePhysicsError`, :class:`ConcurrentUseError`.
 """
 
 from __future__ import annotations
@@ -28,7 +28,9 @@ from ._config import default_params as _default_params
 from ._config import load_params as _load_params
 from ._core import (
     ActionError,
+    ConcurrentUseError,
     DTypeError,
+    NonFinitePhysicsError,
     OptionError,
     ParameterError,
     ResetNeeded,
@@ -60,6 +62,8 @@ __all__ = [
     "ResetNeeded",
     "DTypeError",
     "UnknownArgumentError",
+    "NonFinitePhysicsError",
+    "ConcurrentUseError",
 ]
 
 #: Steps of the default horizons (episode.max_time / timing.control_period).

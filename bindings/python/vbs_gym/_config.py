@@ -22,6 +22,7 @@ from ._core import OptionError, ParameterError, UnknownArgumentError
 RENDER_MODES = ("rgb_array", "human")
 OBS_MODES = ("sensors", "state")
 REWARD_WEIGHT_KEYS = ("depth", "energy", "pitch")
+ON_NON_FINITE = ("terminate", "raise")
 
 
 def load_params(params: Any) -> dict:
@@ -83,6 +84,7 @@ class EnvConfig:
     params: dict  # the whole, validated parameter tree
     render_mode: str | None
     kwargs: dict = field(default_factory=dict)  # the keyword arguments as given
+    on_non_finite: str = "terminate"  # or "raise" (NonFinitePhysicsError after the step)
 
     @property
     def params_json(self) -> str:
@@ -113,6 +115,7 @@ def resolve(
     reward_weights: Any = None,
     render_mode: Any = None,
     max_episode_steps: Any = None,
+    on_non_finite: Any = None,
     sea: Any = False,
 ) -> EnvConfig:
     """Resolve the keyword arguments (see the env docstrings) into an :class:`EnvConfig`."""
@@ -124,6 +127,7 @@ def resolve(
         reward_weights=reward_weights,
         render_mode=render_mode,
         max_episode_steps=max_episode_steps,
+        on_non_finite=on_non_finite,
     )
     if vehicle == "buoy":
         if not isinstance(sea, bool):
@@ -183,6 +187,11 @@ def resolve(
     if render_mode is not None and render_mode not in RENDER_MODES:
         raise OptionError(f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}")
 
+    if on_non_finite is None:
+        on_non_finite = "terminate"
+    if not isinstance(on_non_finite, str) or on_non_finite not in ON_NON_FINITE:
+        raise OptionError(f"on_non_finite must be one of {ON_NON_FINITE}, got {on_non_finite!r}")
+
     # The core validates everything and fills in the defaults.
     full = json.loads(_core.resolve_params(json.dumps(over), base))
 
@@ -202,6 +211,7 @@ def resolve(
         params=full,
         render_mode=render_mode,
         kwargs=kwargs,
+        on_non_finite=on_non_finite,
     )
 
 

@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from . import _common, _config, _core
-from ._core import ResetNeeded
+from ._core import NonFinitePhysicsError, ResetNeeded
 
 _COMMON_ARGS = """\
     All keyword-only, the same for the single and the vector environment:
@@ -29,6 +29,15 @@ _COMMON_ARGS = """\
       ``min(episode.max_time / timing.control_period, max_episode_steps)``). ``gym.make``
       applies its ``TimeLimit`` with the registered value, which equals the default
       horizon; pass ``max_episode_steps=...`` to ``gym.make`` with a longer ``episode.max_time``.
+    * ``on_non_finite``: what a step whose physics goes non-finite (NaN or infinite, e.g. a
+      ``timing.physics_step`` far too large for the parameters) does. The environment never
+      returns NaN: it keeps its last finite state and its episode terminates. With
+      ``"terminate"`` (default) that step's info also holds ``non_finite=True`` (the vector
+      environment: a bool array ``info["non_finite"]`` with its mask ``info["_non_finite"]``,
+      present only on steps where some environment went non-finite; with
+      ``autoreset_mode="same_step"`` in ``info["final_info"]``); with ``"raise"`` the
+      step raises :class:`vbs_gym.NonFinitePhysicsError` after it is done (reset the
+      environment, or fix the parameters).
 """
 
 _ERRORS = """\
@@ -50,6 +59,13 @@ _ERRORS = """\
       environment, a bad ``render_mode``, ``autoreset_mode``, ``num_envs`` or ``threads``.
     * :class:`vbs_gym.ResetNeeded` (``RuntimeError``): ``step()`` before ``reset()``, or
       stepping a finished environment with ``autoreset_mode="disabled"``.
+    * :class:`vbs_gym.NonFinitePhysicsError` (``RuntimeError``), only with
+      ``on_non_finite="raise"``: the physics went non-finite in the step (raised after the
+      step, which terminated the episode; see ``on_non_finite``). A bad ``on_non_finite``
+      value raises :class:`vbs_gym.OptionError`.
+    * :class:`vbs_gym.ConcurrentUseError` (``RuntimeError``): the environment was used from a
+      second thread while a step or reset ran in another. Give each thread its own
+      environment (separate environments step in parallel, the step releases the GIL).
 """
 
 
@@ -93,9 +109,20 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ResetNeeded(f"{self._env_name}: call reset() before step()")
         obs, reward, terminated, truncated, info = self._core.step(action)
         self._last_info = info
+        out_info = _common.info_row(info, 0)
+        non_finite = bool(self._core.faults()[0])
+        if non_finite:
+            # The core kept the last finite state and terminated the episode.
+            out_info["non_finite"] = True
         if self.render_mode == "human":
             self.render()
-        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), _common.info_row(info, 0)
+        if non_finite and self.config.on_non_finite == "raise":
+            raise NonFinitePhysicsError(
+                f"{self._env_name}: the physics went non-finite in this step; the episode terminated at the "
+                "last finite state (reset the environment). The parameters are the usual cause, e.g. a "
+                "timing.physics_step too large for them."
+            )
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), out_info
 
     def render(self):
         if self.render_mode is None:
@@ -205,7 +232,8 @@ class VBSHoverEnv(_VBSEnv):
 
     ## Episode End
 
-    * Termination: the depth reaches ``episode.crush_depth`` (seabed / crush depth, 100 m).
+    * Termination: the depth reaches ``episode.crush_depth`` (seabed / crush depth, 100 m), or
+      the physics went non-finite (see ``on_non_finite``).
     * Truncation: the episode time reaches ``episode.max_time`` (1200 s = 1200 steps of 1 s);
       registered with ``max_episode_steps=1200``.
 
@@ -214,7 +242,8 @@ class VBSHoverEnv(_VBSEnv):
     Every step: ``depth``, ``heave_velocity``, ``pitch``, ``pitch_rate`` (true values),
     ``ballast`` and ``pump_flow`` (arrays, kg and kg/s per tank), ``step_energy`` (J),
     ``depth_error`` (m, true depth - target), and the reward terms. Reset gives the same keys
-    (energy and reward terms 0).
+    (energy and reward terms 0). A step whose physics went non-finite adds ``non_finite=True``
+    (see ``on_non_finite``).
 
     ## Arguments
 
@@ -240,6 +269,7 @@ class VBSHoverEnv(_VBSEnv):
         "reward_weights",
         "render_mode",
         "max_episode_steps",
+        "on_non_finite",
     ]
 
     def __init__(
@@ -252,6 +282,7 @@ class VBSHoverEnv(_VBSEnv):
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
+        on_non_finite: str = "terminate",
         **unknown: Any,
     ):
         self._setup(
@@ -263,6 +294,7 @@ class VBSHoverEnv(_VBSEnv):
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,
+                on_non_finite=on_non_finite,
             ),
             unknown,
             self._KWARGS,
@@ -303,7 +335,7 @@ class VBSBuoyEnv(_VBSEnv):
     ## Episode End
 
     * Termination: the depth reaches ``episode.crush_depth`` (the tank floor, 2.5 m; 100 m at
-      sea).
+      sea), or the physics went non-finite (see ``on_non_finite``).
     * Truncation: ``episode.max_time`` (300 s in the tank, registered as
       ``max_episode_steps=300``; 1200 s at sea, registered as ``VBSBuoySea-v0``).
 
@@ -334,6 +366,7 @@ class VBSBuoyEnv(_VBSEnv):
         "reward_weights",
         "render_mode",
         "max_episode_steps",
+        "on_non_finite",
         "sea",
     ]
 
@@ -347,6 +380,7 @@ class VBSBuoyEnv(_VBSEnv):
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
+        on_non_finite: str = "terminate",
         sea: bool = False,
         **unknown: Any,
     ):
@@ -359,6 +393,7 @@ class VBSBuoyEnv(_VBSEnv):
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,
+                on_non_finite=on_non_finite,
                 sea=sea,
             ),
             unknown,

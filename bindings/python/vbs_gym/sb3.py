@@ -35,7 +35,10 @@ class VBSVecEnv(VecEnv):
         env_id: ``"VBSHover-v0"`` (default) or ``"VBSBuoy-v0"``.
         **env_kwargs: the environments' keyword arguments (``params``, ``target_depth``,
             ``sensor_noise``, ``obs_mode``, ``reward_weights``, ``render_mode``,
-            ``max_episode_steps``, ``threads``; ``sea`` for the buoy).
+            ``max_episode_steps``, ``on_non_finite``, ``threads``; ``sea`` for the buoy).
+            With ``on_non_finite="terminate"`` (default) an environment whose physics went
+            non-finite ends its episode with ``infos[i]["non_finite"] = True``; with
+            ``"raise"`` ``step_wait`` raises :class:`vbs_gym.NonFinitePhysicsError`.
 
     The batch is one object, so ``get_attr`` returns the batch's attribute once per index,
     ``set_attr`` sets it for all environments and ``env_method`` calls the batch's method once
@@ -74,6 +77,9 @@ class VBSVecEnv(VecEnv):
         infos: list[dict[str, Any]] = [_common.info_row(info, i) for i in range(self.num_envs)]
         for i in range(self.num_envs):
             infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+        if "non_finite" in info:
+            for i in np.flatnonzero(info["non_finite"]):
+                infos[i]["non_finite"] = True
         if dones.any():
             for i in np.flatnonzero(dones):
                 infos[i]["terminal_observation"] = obs[i].copy()

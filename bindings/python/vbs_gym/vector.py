@@ -16,7 +16,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _common, _config, _core
-from ._core import OptionError, ResetNeeded
+from ._core import NonFinitePhysicsError, OptionError, ResetNeeded
 from .envs import _COMMON_ARGS, _ERRORS
 
 _VECTOR_ARGS = """\
@@ -164,6 +164,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                     actions = actions.copy()
                     actions[ar] = 0.0
                 obs, reward, terminated, truncated, info = self._core.step(actions, ~ar)
+                faults = self._core.faults() & ~ar
                 r_obs, r_info = self._core.reset(ar, None)
                 obs[ar] = r_obs[ar]
                 for k in _common.INFO_KEYS:
@@ -173,11 +174,13 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                 truncated[ar] = False
             else:
                 obs, reward, terminated, truncated, info = self._core.step(actions)
+                faults = self._core.faults()
             self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)
         elif mode == AutoresetMode.SAME_STEP:
             obs, reward, terminated, truncated, info = self._core.step(actions)
+            faults = self._core.faults()
             done = terminated | truncated
             out_info = self._masks(all_true, info)
             if done.any():
@@ -197,6 +200,9 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                     out_info[k][done] = r_info[k][done]
                 out_info["final_obs"] = final_obs
                 out_info["_final_obs"] = done.copy()
+                if faults.any():
+                    final_info["non_finite"] = faults.copy()
+                    final_info["_non_finite"] = faults.copy()
                 out_info["final_info"] = final_info
                 out_info["_final_info"] = done.copy()
             self._last_info = {k: out_info[k].copy() for k in _common.INFO_KEYS}
@@ -209,11 +215,24 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                     "them first, with reset(options={'reset_mask': mask})"
                 )
             obs, reward, terminated, truncated, info = self._core.step(actions)
+            faults = self._core.faults()
             self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)
+        if faults.any() and mode != AutoresetMode.SAME_STEP:
+            # Those environments kept their last finite state and terminated (with SAME_STEP
+            # they are reset already, and the flag is in final_info, as SyncVectorEnv has it).
+            out_info["non_finite"] = faults.copy()
+            out_info["_non_finite"] = faults.copy()
         if self.render_mode == "human":
             self.render()
+        if faults.any() and self.config.on_non_finite == "raise":
+            idx = np.flatnonzero(faults).tolist()
+            raise NonFinitePhysicsError(
+                f"{self._env_name} vector env: the physics of environments {idx} went non-finite in this step; "
+                "their episodes terminated at the last finite state (they are reset as the autoreset mode "
+                "says). The parameters are the usual cause, e.g. a timing.physics_step too large for them."
+            )
         return obs, reward, terminated, truncated, out_info
 
     def render(self):
@@ -288,6 +307,7 @@ class VBSHoverVectorEnv(_VBSVectorEnv):
         "reward_weights",
         "render_mode",
         "max_episode_steps",
+        "on_non_finite",
         "autoreset_mode",
         "threads",
     ]
@@ -303,6 +323,7 @@ class VBSHoverVectorEnv(_VBSVectorEnv):
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
+        on_non_finite: str = "terminate",
         autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
         threads: int = 1,
         **unknown: Any,
@@ -319,6 +340,7 @@ class VBSHoverVectorEnv(_VBSVectorEnv):
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,
+                on_non_finite=on_non_finite,
             ),
             unknown,
             self._KWARGS,
@@ -351,6 +373,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
+        on_non_finite: str = "terminate",
         autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
         threads: int = 1,
         sea: bool = False,
@@ -368,6 +391,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,
+                on_non_finite=on_non_finite,
                 sea=sea,
             ),
             unknown,
