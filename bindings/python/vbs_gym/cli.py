@@ -114,6 +114,8 @@ def _run_reproduce(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import soak  # noqa: F401  (registers the soak subcommand)
+
     parser = argparse.ArgumentParser(prog="vbs-gym", description="vbs-gym: depth control of an AUV by variable buoyancy")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
