@@ -115,6 +115,7 @@ def _run_reproduce(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     from . import soak  # noqa: F401  (registers the soak subcommand)
+    from . import train  # noqa: F401  (registers the train subcommand)
 
     parser = argparse.ArgumentParser(prog="vbs-gym", description="vbs-gym: depth control of an AUV by variable buoyancy")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

@@ -1,0 +1,18 @@
+#!/usr/bin/env python
+"""Train PPO or SAC (Stable-Baselines3) on VBSHover-v0 over the native batch.
+
+    python agents/train_sb3.py --algo ppo --config agents/configs/ppo.yaml --out runs/ppo --seed 0
+    python agents/train_sb3.py --algo sac --config agents/configs/sac.yaml --timesteps 2e5
+
+The same as ``vbs-gym train`` (the implementation is :mod:`vbs_gym.train`): VBSVecEnv with
+VecMonitor and VecNormalize, TensorBoard logs (OUT/tb), SB3's progress bar (--progress),
+checkpoints (OUT/checkpoints), an evaluation callback on the baselines' scenario suite
+(OUT/eval.jsonl, OUT/best/), seeds. Writes OUT/model.zip, OUT/vecnormalize.pkl, OUT/run.json.
+"""
+
+import sys
+
+from vbs_gym.train import main
+
+if __name__ == "__main__":
+    sys.exit(main())
