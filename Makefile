@@ -43,8 +43,13 @@ test-rust:
 test-python: develop
 	$(PY) -m pytest tests
 
-demo:
-	cargo run --release -p env-core --example dive
+# The shipped policy (agents/policies/, see its README) beside the LQR, the LQG and the PID on the
+# eval suite: prints the table, writes runs/demo/eval.json and trace plots runs/demo/trace_*.png.
+DEMO_POLICY := agents/policies/ppo_residual_lqr.zip@agents/policies/ppo_residual_lqr_vecnormalize.pkl
+demo: develop
+	mkdir -p runs/demo
+	$(VENV)/bin/vbs-gym eval --policy $(DEMO_POLICY) --policy lqr --policy lqg --policy pid \
+		--plots runs/demo --json runs/demo/eval.json
 
 bench:
 	cargo bench -p env-core --bench batch_step
