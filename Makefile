@@ -2,7 +2,8 @@
 #
 # `make test` creates .venv (with $(PYTHON)) if it is missing, installs the package with its
 # test extras (versions pinned in pyproject.toml), builds the extension with maturin, then runs
-# the lint, the Rust tests and pytest. pytest needs no display (SDL's dummy video driver).
+# the lint, the Rust tests, a bounded fuzz run (30 s per target) and pytest. pytest needs no
+# display (SDL's dummy video driver).
 PYTHON ?= python3.11
 VENV := .venv
 PY := $(VENV)/bin/python
@@ -14,9 +15,9 @@ export PYO3_PYTHON := $(abspath $(PY))
 export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 
-.PHONY: test test-rust test-python lint demo bench venv develop clean
+.PHONY: test test-rust test-python lint demo bench venv develop clean fuzz-smoke
 
-test: develop lint test-rust test-python
+test: develop lint test-rust fuzz-smoke test-python
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -39,6 +40,10 @@ lint:
 
 test-rust:
 	cargo test --workspace
+
+# The bounded fuzz run (env-core/fuzz/README.md): the seed corpus, then 30 s of mutations per target.
+fuzz-smoke:
+	FUZZ_SECONDS=30 cargo test --release -p env-core --test fuzz -- --nocapture
 
 test-python: develop
 	$(PY) -m pytest tests

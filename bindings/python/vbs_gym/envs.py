@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from . import _common, _config, _core
-from ._core import NonFinitePhysicsError, ResetNeeded
+from ._core import DTypeError, NonFinitePhysicsError, OptionError, ResetNeeded
 
 _COMMON_ARGS = """\
     All keyword-only, the same for the single and the vector environment:
@@ -53,10 +53,12 @@ _ERRORS = """\
     * :class:`vbs_gym.ShapeError` (``ValueError``): an action (or reset mask, or seed list) of
       the wrong shape or length.
     * :class:`vbs_gym.DTypeError` (``TypeError``): an action array that is not float32 or
-      float64 (int, bool, object, complex...), a list holding non-numbers, or a
+      float64 (int, bool, object, complex...), a list holding non-numbers, a seed that is
+      not an int (or None), reset ``options`` that are not a dict (vector environment), or a
       ``reset_mask`` that is not a NumPy bool array.
     * :class:`vbs_gym.OptionError` (``ValueError``): a ``reset_mask`` that selects no
-      environment, a bad ``render_mode``, ``autoreset_mode``, ``num_envs`` or ``threads``.
+      environment, a seed outside [0, 2**64), a bad ``render_mode``, ``autoreset_mode``,
+      ``num_envs``, ``threads`` or ``on_non_finite``.
     * :class:`vbs_gym.ResetNeeded` (``RuntimeError``): ``step()`` before ``reset()``, or
       stepping a finished environment with ``autoreset_mode="disabled"``.
     * :class:`vbs_gym.NonFinitePhysicsError` (``RuntimeError``), only with
@@ -67,6 +69,20 @@ _ERRORS = """\
       second thread while a step or reset ran in another. Give each thread its own
       environment (separate environments step in parallel, the step releases the GIL).
 """
+
+
+def _check_seed(where: str, seed: Any, high: int = 2**64) -> int | None:
+    """None, or a (Python or NumPy) int seed in [0, high) as an int; DTypeError or OptionError
+    otherwise, raised before anything (np_random included) changes."""
+    if seed is None:
+        return None
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise DTypeError(f"{where}: a seed must be an int or None, got {type(seed).__name__}")
+    value = int(seed)
+    if not 0 <= value < high:
+        bound = "2**64" if high == 2**64 else f"2**64 - {2**64 - high}"
+        raise OptionError(f"{where}: a seed must be an int in [0, {bound}), got {value}")
+    return value
 
 
 class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -88,9 +104,10 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
     # -- Gymnasium API -------------------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        seed = _check_seed(f"{self._env_name} reset", seed)
         super().reset(seed=seed)
         if seed is not None:
-            core_seed: int | None = int(seed)
+            core_seed: int | None = seed
         elif not self._seeded:
             # First reset without a seed: a seed from np_random (OS entropy unless seeded).
             core_seed = _common.draw_seed(self.np_random)

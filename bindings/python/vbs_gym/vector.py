@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _common, _config, _core
 from ._core import NonFinitePhysicsError, OptionError, ResetNeeded
-from .envs import _COMMON_ARGS, _ERRORS
+from .envs import _COMMON_ARGS, _ERRORS, _check_seed
 
 _VECTOR_ARGS = """\
     The vector environment adds:
@@ -28,6 +28,17 @@ _VECTOR_ARGS = """\
       in the ``autoreset_mode`` attribute (which torchrl reads).
     * ``threads``: worker threads of the core's step (default 1; results do not depend on it).
 """
+
+
+def _threads(threads: Any) -> int:
+    """A positive int thread count (the core checks the upper bound); OptionError otherwise."""
+    if (
+        isinstance(threads, (bool, np.bool_))
+        or not isinstance(threads, (int, np.integer))
+        or not 1 <= threads < 2**32
+    ):
+        raise OptionError(f"threads must be a positive int (the core allows up to 256), got {threads!r}")
+    return int(threads)
 
 
 def _autoreset_mode(mode: Any) -> AutoresetMode:
@@ -75,7 +86,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._core = _core.BatchEnv(
-            self.config.params_json, base=self.config.base, num_envs=self.num_envs, seed=0, threads=threads
+            self.config.params_json, base=self.config.base, num_envs=self.num_envs, seed=0, threads=_threads(threads)
         )
         self._seeded = np.zeros(self.num_envs, dtype=np.bool_)
         self._has_reset = False
@@ -107,10 +118,13 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
         n = self.num_envs
         int_seed = isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)
+        where = f"{self._env_name} vector env reset"
         if seed is None:
             seeds: list[Any] = [None] * n
         elif int_seed:
-            seeds = [int(seed) + i for i in range(n)]
+            # Environment i uses seed + i.
+            seed = _check_seed(where, seed, high=2**64 - (n - 1))
+            seeds = [seed + i for i in range(n)]
         else:
             try:
                 seeds = list(seed)
@@ -120,6 +134,9 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                 raise _core.ShapeError(
                     f"if seeds are passed as a list the length must match num_envs={n}, got length {len(seeds)}"
                 )
+            seeds = [_check_seed(where, s) for s in seeds]
+        if options is not None and not isinstance(options, dict):
+            raise _core.DTypeError(f"{where}: options must be a dict or None, got {type(options).__name__}")
         selected = np.ones(n, dtype=np.bool_)
         if options is not None and "reset_mask" in options:
             mask = options["reset_mask"]
@@ -265,7 +282,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
 
     @threads.setter
     def threads(self, value: int) -> None:
-        self._core.threads = value
+        self._core.threads = _threads(value)
 
     @property
     def params(self) -> dict:
