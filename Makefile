@@ -56,8 +56,12 @@ demo: develop
 	$(VENV)/bin/vbs-gym eval --policy $(DEMO_POLICY) --policy lqr --policy lqg --policy pid \
 		--plots runs/demo --json runs/demo/eval.json
 
-bench:
-	cargo bench -p env-core --bench batch_step
+# The benchmark table (vbs-gym bench; about 2 minutes): pure Rust, VectorEnv, SB3, SyncVectorEnv and
+# NumPy at batch 1 to 16384, 1 and 2 threads; JSON in target/bench.json. The criterion benchmark
+# of the core alone: cargo bench -p env-core --bench batch_step.
+bench: develop
+	cargo build --release -p env-core --example throughput
+	$(VENV)/bin/vbs-gym bench --json target/bench.json
 
 clean:
 	cargo clean

@@ -1,30 +1,68 @@
 //! Environment-steps per second of the batched stepper, no Python:
-//! `cargo run --release -p env-core --example throughput -- [num_envs] [steps] [threads]`.
+//! `cargo run --release -p env-core --example throughput -- [num_envs] [steps] [threads] [repeats]`.
+//!
+//! Prints one line per repeat and the median; with `--json` (anywhere in the arguments) prints
+//! one JSON object instead: `{"num_envs", "threads", "steps", "simd", "rates": [...],
+//! "median": env-steps/s, "control_period": s}`. `VBS_PORTABLE=1` forces the baseline kernel.
 
+use env_core::batch::{force_portable_kernel, simd};
 use env_core::{BatchEnv, Params, StepOutput};
 use std::time::Instant;
 
 fn main() {
-    let args: Vec<usize> = std::env::args()
-        .skip(1)
+    let raw: Vec<String> = std::env::args().skip(1).collect();
+    let json = raw.iter().any(|a| a == "--json");
+    let args: Vec<usize> = raw
+        .iter()
+        .filter(|a| !a.starts_with("--"))
         .map(|a| a.parse().expect("integer arguments"))
         .collect();
     let n = args.first().copied().unwrap_or(4096);
     let steps = args.get(1).copied().unwrap_or(200);
     let threads = args.get(2).copied().unwrap_or(1);
-    let mut env = BatchEnv::new(Params::auv(), n, 0).expect("valid defaults");
+    let repeats = args.get(3).copied().unwrap_or(1).max(1);
+    if std::env::var("VBS_PORTABLE").is_ok_and(|v| v == "1") {
+        force_portable_kernel(true);
+    }
+    let params = Params::auv();
+    let control_period = params.timing.control_period;
+    let mut env = BatchEnv::new(params, n, 0).expect("valid defaults");
     env.set_threads(threads).expect("valid thread count");
     let mut out = StepOutput::new(&env);
     let actions: Vec<f64> = (0..2 * n).map(|k| ((k * 37) % 200) as f64 / 100.0 - 1.0).collect();
     env.step(&actions, out.buffers()).unwrap();
-    let start = Instant::now();
-    for _ in 0..steps {
-        env.step(&actions, out.buffers()).unwrap();
+    let mut rates = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let start = Instant::now();
+        for _ in 0..steps {
+            env.step(&actions, out.buffers()).unwrap();
+        }
+        let secs = start.elapsed().as_secs_f64();
+        let rate = (n * steps) as f64 / secs;
+        if !json {
+            println!(
+                "num_envs={n} threads={threads} steps={steps} simd={:?}: {rate:.0} env-steps/s, {:.1} ns per env-step",
+                simd(),
+                1e9 / rate
+            );
+        }
+        rates.push(rate);
     }
-    let secs = start.elapsed().as_secs_f64();
-    let rate = (n * steps) as f64 / secs;
-    println!(
-        "num_envs={n} threads={threads} steps={steps}: {rate:.0} env-steps/s, {:.1} ns per env-step",
-        1e9 / rate
-    );
+    let mut sorted = rates.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = if repeats % 2 == 1 {
+        sorted[repeats / 2]
+    } else {
+        0.5 * (sorted[repeats / 2 - 1] + sorted[repeats / 2])
+    };
+    if json {
+        let rates: Vec<String> = rates.iter().map(|r| format!("{r:.1}")).collect();
+        println!(
+            "{{\"num_envs\": {n}, \"threads\": {threads}, \"steps\": {steps}, \"simd\": \"{:?}\", \"rates\": [{}], \"median\": {median:.1}, \"control_period\": {control_period}}}",
+            simd(),
+            rates.join(", ")
+        );
+    } else if repeats > 1 {
+        println!("median: {median:.0} env-steps/s, {:.1} ns per env-step", 1e9 / median);
+    }
 }

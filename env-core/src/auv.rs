@@ -186,6 +186,7 @@ impl Dynamics for Auv {
         out: &mut [Lanes; 6],
         count: usize,
     ) {
+        let count = count.min(LANES);
         let g = self.water.gravity;
         let d = &self.derivatives;
         let u = self.surge_speed;

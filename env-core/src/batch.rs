@@ -12,6 +12,7 @@ use crate::pump::{Pump, PumpState};
 use crate::rng::{self, Stream};
 use crate::sensors::{self, Biases, Readings, Truth};
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 
 /// Observation length of the AUV: [depth error, depth, heave velocity, pitch, pitch rate,
 /// ballast 1, ballast 2, pump flow 1, pump flow 2], each scaled to [-1, 1].
@@ -734,9 +735,123 @@ fn split<D: Dynamics>(
     );
 }
 
-/// Step environments [0, n) of a contiguous range (local indices), block by block.
+/// The widest vector extension the block kernel may use, chosen once at run time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Simd {
+    /// The baseline build (SSE2 on x86-64).
+    Portable,
+    /// 256-bit vectors (x86-64 AVX2).
+    Avx2,
+    /// 512-bit vectors (x86-64 AVX-512F): a 16-lane block is two registers per field.
+    Avx512,
+}
+
+/// 0: not yet detected; otherwise 1 + the [`Simd`] index.
+static SIMD: AtomicU8 = AtomicU8::new(0);
+/// Set by [`force_portable_kernel`].
+static FORCE_PORTABLE: AtomicBool = AtomicBool::new(false);
+
+fn detect_simd() -> Simd {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Simd::Avx512;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Simd::Avx2;
+        }
+    }
+    Simd::Portable
+}
+
+/// The vector extension the stepper uses on this machine. Only plain IEEE additions,
+/// multiplications, divisions and comparisons are generated (no fused multiply-add: Rust never
+/// contracts), so every choice gives the same bits; the choice only changes the speed.
+pub fn simd() -> Simd {
+    if FORCE_PORTABLE.load(Ordering::Relaxed) {
+        return Simd::Portable;
+    }
+    match SIMD.load(Ordering::Relaxed) {
+        0 => {
+            let s = detect_simd();
+            SIMD.store(1 + s as u8, Ordering::Relaxed);
+            s
+        }
+        2 => Simd::Avx2,
+        3 => Simd::Avx512,
+        _ => Simd::Portable,
+    }
+}
+
+/// Run the baseline (portable) kernel even where a wider one is available; for tests and
+/// benchmarks that compare the two. Process-wide.
+#[doc(hidden)]
+pub fn force_portable_kernel(on: bool) {
+    FORCE_PORTABLE.store(on, Ordering::Relaxed);
+}
+
+/// Step environments [0, n) of a contiguous range (local indices), block by block, with the
+/// widest kernel the CPU has.
 #[allow(clippy::too_many_arguments)]
 fn step_range<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    data: &mut [f64],
+    rngs: &mut [Stream],
+    actions: &[f64],
+    active: Option<&[bool]>,
+    out: StepBuffers<'_>,
+    n: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    match simd() {
+        // SAFETY: the CPU has the feature (run-time detection in `simd`).
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx512 => unsafe { step_range_avx512(k, data, rngs, actions, active, out, n, dim, tanks) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx2 => unsafe { step_range_avx2(k, data, rngs, actions, active, out, n, dim, tanks) },
+        _ => step_range_inline(k, data, rngs, actions, active, out, n, dim, tanks),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn step_range_avx2<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    data: &mut [f64],
+    rngs: &mut [Stream],
+    actions: &[f64],
+    active: Option<&[bool]>,
+    out: StepBuffers<'_>,
+    n: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    step_range_inline(k, data, rngs, actions, active, out, n, dim, tanks)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn step_range_avx512<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    data: &mut [f64],
+    rngs: &mut [Stream],
+    actions: &[f64],
+    active: Option<&[bool]>,
+    out: StepBuffers<'_>,
+    n: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    step_range_inline(k, data, rngs, actions, active, out, n, dim, tanks)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn step_range_inline<D: Dynamics>(
     k: &Kernel<'_, D>,
     data: &mut [f64],
     rngs: &mut [Stream],
@@ -773,6 +888,7 @@ fn step_range<D: Dynamics>(
 
 /// One control step of the lanes of a block where `run` is set. The physics of all lanes
 /// advances together (the RK4 loops run over lanes); pumps, sensors and outputs go lane by lane.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn step_block<D: Dynamics>(
     k: &Kernel<'_, D>,

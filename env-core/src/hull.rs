@@ -191,6 +191,7 @@ impl DragTable {
     /// (the table reads are a gather; the rest is lane-parallel arithmetic).
     #[inline(always)]
     pub fn integrals_block(&self, w_r: &Lanes, q: &Lanes, force: &mut Lanes, moment: &mut Lanes, count: usize) {
+        let count = count.min(LANES);
         let last = (self.nodes.len() - 1) as f64;
         let mut qe = [0.0; LANES];
         let mut u = [0.0; LANES];
@@ -198,7 +199,12 @@ impl DragTable {
         for l in 0..count {
             qe[l] = if q[l] == 0.0 { f64::MIN_POSITIVE } else { q[l] };
             u[l] = ((w_r[l] / qe[l] - self.x_min) * self.inv_step).clamp(0.0, last);
-            j[l] = (u[l] as i32).min(self.nodes.len() as i32 - 2);
+            // u is in [0, last] or NaN (then j = 0, as `u as i32` gives); the unchecked
+            // conversion avoids the saturating one, which does not vectorise.
+            let uc = if u[l].is_nan() { 0.0 } else { u[l] };
+            // SAFETY: uc is finite, in [0, last], and last < 2^31 (a table of that size would
+            // not fit in memory).
+            j[l] = unsafe { uc.to_int_unchecked::<i32>() }.min(self.nodes.len() as i32 - 2);
         }
         let mut n0 = [[0.0; LANES]; 8];
         let mut n1 = [[0.0; LANES]; 8];

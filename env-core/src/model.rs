@@ -156,6 +156,7 @@ pub trait Dynamics: Sync + Send {
         out: &mut [Lanes; 6],
         count: usize,
     ) {
+        let count = count.min(LANES);
         for l in 0..count {
             let d = self.derivatives(
                 &c.lane(l),
@@ -183,6 +184,8 @@ pub fn rk4_block<D: Dynamics>(
     cap: f64,
     count: usize,
 ) {
+    // Bounding the lane count lets the compiler drop the bounds checks, so the loops vectorise.
+    let count = count.min(LANES);
     let mut k1 = [[0.0; LANES]; 6];
     let mut k2 = k1;
     let mut k3 = k1;

@@ -57,7 +57,11 @@ pub fn sincos(x: f64) -> (f64, f64) {
     let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
     let (s, c) = (kernel_sin(r), kernel_cos(r));
     // Quadrant n mod 4 by selects: 0 (s, c), 1 (c, -s), 2 (-s, -c), 3 (-c, s).
-    let q = (n as i32) & 3;
+    // n is an integer in [-1e9, 1e9] or NaN; NaN takes quadrant 0, as `n as i32` would. The
+    // unchecked conversion (plain cvttsd2si, no saturation) is what lets the lane loop vectorise.
+    let n_int = if n.is_nan() { 0.0 } else { n };
+    // SAFETY: n_int is finite and within i32 (|n| <= 1e9 by the clamp above).
+    let q = unsafe { n_int.to_int_unchecked::<i32>() } & 3;
     let swap = q & 1 == 1;
     let (sin, cos) = if swap { (c, s) } else { (s, c) };
     let sin = if q == 2 || q == 3 { -sin } else { sin };

@@ -114,6 +114,7 @@ def _run_reproduce(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import bench  # noqa: F401  (registers the bench subcommand)
     from . import soak  # noqa: F401  (registers the soak subcommand)
     from . import train  # noqa: F401  (registers the train subcommand)
 

@@ -1,0 +1,487 @@
+"""``vbs-gym bench``: environment-steps per second of every way to step the plant.
+
+Rows (each figure the median of several timed runs, after a warm-up step):
+
+- ``rust``: the batched stepper without Python (the release ``throughput`` example of env-core,
+  built with cargo if it is missing),
+- ``vector``: the native ``VectorEnv`` (:class:`vbs_gym.vector.VBSHoverVectorEnv`) from Python,
+- ``sb3``: the SB3 adapter (:class:`vbs_gym.sb3.VBSVecEnv`),
+- ``sync``: Gymnasium's ``SyncVectorEnv`` over ``gym.make("VBSHover-v0")``,
+- ``numpy``: a plain NumPy-vectorised implementation of the same plant
+  (``benchmarks/numpy_plant.py`` in the repository, not part of the package),
+
+at each batch size and thread count (``sync`` and ``numpy`` are single-threaded, and ``sync``
+only runs up to ``--sync-max``), plus the fixed cost of one Python call of ``step``.
+Simulated seconds per wall second are env-steps/s times the control period (1 s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+from .cli import subcommand
+
+FULL_SIZES = (1, 16, 256, 4096, 16384)
+SMOKE_SIZES = (1, 16)
+KINDS = ("rust", "vector", "sb3", "sync", "numpy")
+LABELS = {
+    "rust": "pure Rust (no Python)",
+    "vector": "native VectorEnv",
+    "sb3": "SB3 VecEnv adapter",
+    "sync": "gym SyncVectorEnv",
+    "numpy": "NumPy-vectorised",
+}
+
+# Floating-point operations per environment-step, counted from env-core's code for the default
+# AUV (add, subtract, multiply, divide, compare-select and min/max each count one): per RK4 stage
+# and lane sincos 31, drag integrals 46, force/moment/derivatives 41 (118); per physics step four
+# stages (472), the RK4 combinations and surface condition 48, two pumps 2 x 30 and energy 16
+# (596); ten physics steps per control step plus sensors, reward and observation (~150).
+FLOPS_PER_ENV_STEP = 6100
+
+
+def repo_root() -> Path | None:
+    """The repository this package runs from (editable install), if any."""
+    here = Path(__file__).resolve()
+    for parent in here.parents:
+        if (parent / "env-core" / "Cargo.toml").is_file():
+            return parent
+    return None
+
+
+def machine() -> dict[str, Any]:
+    """CPU model, core count, frequency and vector width, from /proc/cpuinfo where there is one."""
+    info: dict[str, Any] = {
+        "cpu": platform.processor() or platform.machine(),
+        "logical_cpus": os.cpu_count(),
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return info
+    fields: dict[str, str] = {}
+    for line in text.splitlines():
+        if ":" in line:
+            k, v = line.split(":", 1)
+            fields.setdefault(k.strip(), v.strip())
+    info["cpu"] = fields.get("model name", info["cpu"])
+    try:
+        info["mhz"] = float(fields.get("cpu MHz", "nan"))
+    except ValueError:
+        pass
+    flags = set(fields.get("flags", "").split())
+    info["simd"] = "avx512f" if "avx512f" in flags else "avx2" if "avx2" in flags else "sse2"
+    info["fma"] = "fma" in flags
+    cores = {(line.split(":")[1].strip()) for line in text.splitlines() if line.startswith("core id")}
+    sockets = {(line.split(":")[1].strip()) for line in text.splitlines() if line.startswith("physical id")}
+    if cores:
+        info["physical_cores"] = len(cores) * max(len(sockets), 1)
+    try:
+        info["load_average"] = [round(x, 2) for x in os.getloadavg()]
+    except OSError:
+        pass
+    return info
+
+
+def peak_gflops(m: dict[str, Any], threads: int) -> dict[str, float] | None:
+    """Double-precision peak of `threads` cores: two vector add/multiply ports per core (Intel
+    since Haswell), with and without fused multiply-add (the core may not use FMA: bit-identical
+    results across machines)."""
+    mhz = m.get("mhz")
+    if not mhz or mhz != mhz:
+        return None
+    width = {"avx512f": 8, "avx2": 4, "sse2": 2}[m.get("simd", "sse2")]
+    no_fma = 2 * width * mhz * 1e6 * threads / 1e9
+    return {"no_fma": no_fma, "fma": 2 * no_fma if m.get("fma") else no_fma}
+
+
+def _median(xs: list[float]) -> float:
+    return float(statistics.median(xs))
+
+
+def _timed(step: Callable[[], Any], target_s: float, repeats: int, max_steps: int) -> dict[str, Any]:
+    """Warm up, pick a step count that takes about target_s, and time `repeats` runs of it."""
+    step()
+    t0 = time.perf_counter()
+    step()
+    one = max(time.perf_counter() - t0, 1e-7)
+    steps = int(min(max(target_s / one, 1), max_steps))
+    runs = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            step()
+        runs.append((time.perf_counter() - t0) / steps)
+    return {"steps": steps, "seconds_per_step": runs}
+
+
+# --- the rows ----------------------------------------------------------------------------------
+
+
+def throughput_binary(build: bool = True) -> Path | None:
+    """The release `throughput` example of env-core, built if missing (None without a repo/cargo)."""
+    root = repo_root()
+    if root is None:
+        return None
+    exe = root / "target" / "release" / "examples" / "throughput"
+    if not exe.is_file() and build:
+        try:
+            subprocess.run(
+                ["cargo", "build", "--release", "-q", "-p", "env-core", "--example", "throughput"],
+                cwd=root,
+                check=True,
+            )
+        except (OSError, subprocess.CalledProcessError) as e:
+            print(f"vbs-gym bench: could not build the throughput example: {e}", file=sys.stderr)
+            return None
+    return exe if exe.is_file() else None
+
+
+def bench_rust(exe: Path, n: int, threads: int, target_s: float, repeats: int) -> dict[str, Any]:
+    # A short calibration run, then one process with `repeats` timed runs of the chosen length.
+    probe = subprocess.run([str(exe), str(n), "2", str(threads), "1", "--json"], capture_output=True, text=True, check=True)
+    rate = json.loads(probe.stdout)["median"]
+    steps = int(min(max(target_s * rate / n, 2), 100_000))
+    out = subprocess.run(
+        [str(exe), str(n), str(steps), str(threads), str(repeats), "--json"], capture_output=True, text=True, check=True
+    )
+    r = json.loads(out.stdout)
+    return {"steps": steps, "seconds_per_step": [n / x for x in r["rates"]], "simd": r["simd"]}
+
+
+def _actions(n: int):
+    import numpy as np
+
+    k = np.arange(2 * n, dtype=np.float64)
+    return (((k * 37) % 200) / 100.0 - 1.0).reshape(n, 2).astype(np.float32)
+
+
+def bench_vector(n: int, threads: int, target_s: float, repeats: int) -> dict[str, Any]:
+    from .vector import VBSHoverVectorEnv
+
+    env = VBSHoverVectorEnv(num_envs=n, threads=threads)
+    env.reset(seed=0)
+    a = _actions(n)
+    try:
+        return _timed(lambda: env.step(a), target_s, repeats, 100_000)
+    finally:
+        env.close()
+
+
+def bench_sb3(n: int, threads: int, target_s: float, repeats: int) -> dict[str, Any]:
+    from .sb3 import VBSVecEnv
+
+    env = VBSVecEnv(n, threads=threads)
+    env.reset()
+    a = _actions(n)
+    try:
+        return _timed(lambda: env.step(a), target_s, repeats, 100_000)
+    finally:
+        env.close()
+
+
+def bench_sync(n: int, target_s: float, repeats: int) -> dict[str, Any]:
+    import gymnasium as gym
+
+    import vbs_gym  # noqa: F401  (registers the ids)
+
+    env = gym.vector.SyncVectorEnv([lambda: gym.make("VBSHover-v0") for _ in range(n)])
+    env.reset(seed=0)
+    a = _actions(n)
+    try:
+        return _timed(lambda: env.step(a), target_s, repeats, 100_000)
+    finally:
+        env.close()
+
+
+def _numpy_plant():
+    root = repo_root()
+    if root is None or not (root / "benchmarks" / "numpy_plant.py").is_file():
+        return None
+    sys.path.insert(0, str(root / "benchmarks"))
+    try:
+        import numpy_plant
+    finally:
+        sys.path.pop(0)
+    return numpy_plant
+
+
+def bench_numpy(n: int, target_s: float, repeats: int) -> dict[str, Any] | None:
+    mod = _numpy_plant()
+    if mod is None:
+        return None
+    env = mod.NumpyAUV(n)
+    a = _actions(n)
+    return _timed(lambda: env.step(a), target_s, repeats, 100_000)
+
+
+def call_overhead(target_s: float, repeats: int) -> dict[str, float]:
+    """Microseconds per `step` call with one environment, from Python and (for the difference)
+    the raw binding."""
+    import gymnasium as gym
+
+    import vbs_gym  # noqa: F401
+
+    from . import _core
+
+    out = {}
+    env = gym.make("VBSHover-v0")
+    env.reset(seed=0)
+    a = _actions(1)[0]
+    r = _timed(lambda: env.step(a), target_s, repeats, 1_000_000)
+    out["gym_make_step_us"] = 1e6 * _median(r["seconds_per_step"])
+    env.close()
+    core = _core.BatchEnv(num_envs=1)
+    core.reset()
+    a2 = _actions(1)
+    r = _timed(lambda: core.step(a2), target_s, repeats, 1_000_000)
+    out["core_binding_step_us"] = 1e6 * _median(r["seconds_per_step"])
+    return out
+
+
+# --- driver -------------------------------------------------------------------------------------
+
+
+def run(
+    sizes: tuple[int, ...] = FULL_SIZES,
+    threads: tuple[int, ...] = (1, 2),
+    kinds: tuple[str, ...] = KINDS,
+    repeats: int = 5,
+    target_s: float = 0.2,
+    sync_max: int = 4096,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Run the benchmark and return its results (what ``--json`` writes)."""
+    from .envs import VBSHoverEnv
+
+    control_period = float(VBSHoverEnv().params["timing"]["control_period"])
+    m = machine()
+    rows: list[dict[str, Any]] = []
+    notes: list[str] = []
+    exe = throughput_binary() if "rust" in kinds else None
+    if "rust" in kinds and exe is None:
+        notes.append("rust: skipped (no repository checkout with cargo to build env-core's throughput example)")
+    if "numpy" in kinds and _numpy_plant() is None:
+        notes.append("numpy: skipped (benchmarks/numpy_plant.py is in the repository, not the package)")
+    skipped_sync = [n for n in sizes if n > sync_max]
+    if "sync" in kinds and skipped_sync:
+        notes.append(f"sync: batch sizes {skipped_sync} skipped (over --sync-max {sync_max}: too slow to finish in time)")
+    t_start = time.perf_counter()
+    for kind in kinds:
+        for n in sizes:
+            for t in threads:
+                if kind in ("sync", "numpy") and t != 1:
+                    continue
+                if kind == "sync" and n > sync_max:
+                    continue
+                if kind == "rust" and exe is None:
+                    continue
+                if progress:
+                    print(f"  {kind:7s} n={n:<6d} threads={t} ...", file=sys.stderr, flush=True)
+                if kind == "rust":
+                    r = bench_rust(exe, n, t, target_s, repeats)
+                elif kind == "vector":
+                    r = bench_vector(n, t, target_s, repeats)
+                elif kind == "sb3":
+                    r = bench_sb3(n, t, target_s, repeats)
+                elif kind == "sync":
+                    r = bench_sync(n, target_s, repeats)
+                else:
+                    r = bench_numpy(n, target_s, repeats)
+                    if r is None:
+                        continue
+                rates = [n / s for s in r["seconds_per_step"]]
+                rate = _median(rates)
+                rows.append(
+                    {
+                        "kind": kind,
+                        "num_envs": n,
+                        "threads": t,
+                        "steps_per_run": r["steps"],
+                        "runs": len(rates),
+                        "env_steps_per_s": rate,
+                        "env_steps_per_s_runs": rates,
+                        "sim_s_per_wall_s": rate * control_period,
+                        "us_per_step_call": 1e6 * n / rate,
+                        **({"simd": r["simd"]} if "simd" in r else {}),
+                    }
+                )
+    overhead = call_overhead(target_s, repeats) if "vector" in kinds else {}
+    result = {
+        "machine": m,
+        "settings": {
+            "sizes": list(sizes),
+            "threads": list(threads),
+            "kinds": list(kinds),
+            "repeats": repeats,
+            "target_s_per_run": target_s,
+            "sync_max": sync_max,
+            "control_period_s": control_period,
+            "wall_s": None,
+        },
+        "rows": rows,
+        "call_overhead": overhead,
+        "ratios": ratios(rows),
+        "arithmetic": arithmetic(rows, m),
+        "notes": notes,
+    }
+    result["settings"]["wall_s"] = time.perf_counter() - t_start
+    return result
+
+
+def _rate(rows, kind, n, t=1):
+    for r in rows:
+        if r["kind"] == kind and r["num_envs"] == n and r["threads"] == t:
+            return r["env_steps_per_s"]
+    return None
+
+
+def ratios(rows: list[dict[str, Any]]) -> dict[str, float]:
+    """The issue's target ratios, where both sides were measured."""
+    out: dict[str, float] = {}
+    sizes = sorted({r["num_envs"] for r in rows})
+    for n in sizes:
+        for t in (1, 2):
+            v, rs = _rate(rows, "vector", n, t), _rate(rows, "rust", n, t)
+            if v and rs and n >= 1024:
+                out[f"vector/rust n={n} threads={t}"] = v / rs
+        for kind in ("rust", "vector"):
+            one, two = _rate(rows, kind, n, 1), _rate(rows, kind, n, 2)
+            if one and two and n >= 4096:
+                out[f"{kind} 2 threads/1 thread n={n}"] = two / one
+        v = _rate(rows, "vector", n, 1)
+        for other in ("sync", "numpy"):
+            o = _rate(rows, other, n, 1)
+            if v and o and n >= 256:
+                out[f"vector/{other} n={n}"] = v / o
+    return out
+
+
+def arithmetic(rows: list[dict[str, Any]], m: dict[str, Any]) -> list[dict[str, Any]]:
+    """The pure-Rust stepper against the cores' double-precision peak."""
+    out = []
+    for r in rows:
+        if r["kind"] != "rust" or r["num_envs"] < 4096:
+            continue
+        peak = peak_gflops(m, r["threads"])
+        if not peak:
+            continue
+        gflops = r["env_steps_per_s"] * FLOPS_PER_ENV_STEP / 1e9
+        out.append(
+            {
+                "num_envs": r["num_envs"],
+                "threads": r["threads"],
+                "flops_per_env_step": FLOPS_PER_ENV_STEP,
+                "gflops": gflops,
+                "peak_gflops_no_fma": peak["no_fma"],
+                "peak_gflops_fma": peak["fma"],
+                "fraction_of_no_fma_peak": gflops / peak["no_fma"],
+            }
+        )
+    return out
+
+
+def _fmt_rate(x: float) -> str:
+    if x >= 1e6:
+        return f"{x / 1e6:.2f} M"
+    if x >= 1e3:
+        return f"{x / 1e3:.1f} k"
+    return f"{x:.0f} "
+
+
+def table(result: dict[str, Any]) -> str:
+    """The results as a fixed-width text table (Markdown-compatible)."""
+    m = result["machine"]
+    lines = [
+        f"machine: {m.get('cpu')}, {m.get('physical_cores', '?')} cores / {m.get('logical_cpus')} logical CPUs, "
+        f"{m.get('mhz', 0):.0f} MHz, {m.get('simd', '?')}; Python {m.get('python')}; "
+        f"load average at start {m.get('load_average')}",
+        f"each figure: median of {result['settings']['repeats']} runs of ~{result['settings']['target_s_per_run']} s; "
+        f"sim s/s = env-steps/s x {result['settings']['control_period_s']} s control period",
+        "",
+    ]
+    threads = result["settings"]["threads"]
+    header = "| stepper | batch |" + "".join(f" {t} thr env-steps/s | {t} thr sim s/s |" for t in threads)
+    lines += [header, "|" + "---|" * (2 + 2 * len(threads))]
+    for kind in result["settings"]["kinds"]:
+        for n in result["settings"]["sizes"]:
+            cells = []
+            any_row = False
+            for t in threads:
+                rate = _rate(result["rows"], kind, n, t)
+                if rate is None:
+                    cells += ["-", "-"]
+                else:
+                    any_row = True
+                    cells += [_fmt_rate(rate), _fmt_rate(rate * result["settings"]["control_period_s"])]
+            if any_row:
+                lines.append(f"| {LABELS[kind]} | {n} | " + " | ".join(cells) + " |")
+    oh = result.get("call_overhead") or {}
+    if oh:
+        lines += [
+            "",
+            f"fixed cost of one Python step call (1 env): gym.make env.step {oh['gym_make_step_us']:.1f} us, "
+            f"raw binding _core.BatchEnv.step {oh['core_binding_step_us']:.1f} us",
+        ]
+        rust1 = _rate(result["rows"], "rust", 1, 1)
+        if rust1:
+            lines.append(
+                f"  (the Rust step itself at n=1: {1e6 / rust1:.2f} us, so the Python layers add "
+                f"{oh['gym_make_step_us'] - 1e6 / rust1:.1f} us per call)"
+            )
+    if result.get("ratios"):
+        lines += ["", "ratios (same run):"]
+        lines += [f"  {k}: {v:.2f}" for k, v in result["ratios"].items()]
+    for a in result.get("arithmetic") or []:
+        lines.append(
+            f"arithmetic: rust n={a['num_envs']} threads={a['threads']}: ~{a['flops_per_env_step']} flop/env-step -> "
+            f"{a['gflops']:.2f} GFLOP/s = {100 * a['fraction_of_no_fma_peak']:.1f} % of the no-FMA peak "
+            f"{a['peak_gflops_no_fma']:.0f} GFLOP/s ({a['peak_gflops_fma']:.0f} with FMA)"
+        )
+    for note in result.get("notes") or []:
+        lines.append(f"note: {note}")
+    lines.append(f"bench wall time {result['settings']['wall_s']:.1f} s")
+    return "\n".join(lines)
+
+
+@subcommand("bench", "measure env-steps/s of the Rust stepper, VectorEnv, SB3, SyncVectorEnv and NumPy")
+def _setup_bench(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--sizes", type=int, nargs="+", default=None, help=f"batch sizes (default {FULL_SIZES})")
+    p.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts (default 1 2)")
+    p.add_argument("--kinds", nargs="+", choices=KINDS, default=list(KINDS), help="which steppers (default all)")
+    p.add_argument("--repeats", type=int, default=5, help="timed runs per figure; the median is reported (default 5)")
+    p.add_argument("--seconds", type=float, default=0.2, help="target length of one timed run (default 0.2 s)")
+    p.add_argument("--sync-max", type=int, default=4096, help="largest batch for SyncVectorEnv (default 4096)")
+    p.add_argument("--smoke", action="store_true", help="seconds-long run: batches 1 and 16, 3 short runs")
+    p.add_argument("--json", default=None, metavar="FILE", help="also write the results as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=_run_bench)
+
+
+def _run_bench(args: argparse.Namespace) -> int:
+    sizes = tuple(args.sizes) if args.sizes else (SMOKE_SIZES if args.smoke else FULL_SIZES)
+    repeats, seconds = (3, 0.01) if args.smoke else (args.repeats, args.seconds)
+    result = run(
+        sizes=sizes,
+        threads=tuple(args.threads),
+        kinds=tuple(args.kinds),
+        repeats=repeats,
+        target_s=seconds,
+        sync_max=args.sync_max,
+        progress=not args.quiet,
+    )
+    print(table(result))
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2))
+    return 0

@@ -1,0 +1,83 @@
+"""`vbs-gym bench`: a seconds-long smoke run and its JSON; the NumPy reference plant of the
+benchmark agrees with the Rust core on a noise-free trajectory."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+import pytest
+
+from vbs_gym import _core, bench
+from vbs_gym.cli import main
+
+
+def test_smoke_bench_writes_the_table_and_json(tmp_path, capsys):
+    path = tmp_path / "bench.json"
+    assert main(["bench", "--smoke", "--quiet", "--json", str(path)]) == 0
+    printed = capsys.readouterr().out
+    assert "machine:" in printed and "| stepper | batch |" in printed
+    result = json.loads(path.read_text())
+    assert set(result) >= {"machine", "settings", "rows", "call_overhead", "ratios", "arithmetic", "notes"}
+    assert result["settings"]["sizes"] == list(bench.SMOKE_SIZES)
+    assert result["machine"]["logical_cpus"] >= 1 and result["machine"]["cpu"]
+    kinds = {r["kind"] for r in result["rows"]}
+    # The Rust row needs a checkout with cargo, the NumPy row the repository's benchmarks/ folder.
+    assert {"vector", "sb3", "sync"} <= kinds
+    if bench.repo_root() is not None:
+        assert {"rust", "numpy"} <= kinds
+    for r in result["rows"]:
+        assert r["kind"] in bench.KINDS and r["num_envs"] in bench.SMOKE_SIZES and r["threads"] in (1, 2)
+        assert r["runs"] == 3 and len(r["env_steps_per_s_runs"]) == 3
+        assert r["env_steps_per_s"] > 0 and r["sim_s_per_wall_s"] == pytest.approx(r["env_steps_per_s"])
+        assert r["env_steps_per_s"] == pytest.approx(float(np.median(r["env_steps_per_s_runs"])))
+        if r["kind"] in ("sync", "numpy"):
+            assert r["threads"] == 1
+    assert result["call_overhead"]["gym_make_step_us"] > 0
+    assert result["call_overhead"]["core_binding_step_us"] > 0
+
+
+def _numpy_plant():
+    root = bench.repo_root()
+    if root is None:
+        pytest.skip("benchmarks/ is in the repository, not the package")
+    sys.path.insert(0, str(root / "benchmarks"))
+    try:
+        import numpy_plant
+    finally:
+        sys.path.pop(0)
+    return numpy_plant
+
+
+def test_numpy_plant_matches_the_core_noise_free():
+    """600 s of valve switches, slews, reversals, a tank running full and a surfacing: the
+    NumPy plant (fixed drag quadrature) stays within 1e-4 m of the core's depth, and its pumps
+    (the same phase logic) give the same ballast to 1e-12 kg."""
+    mod = _numpy_plant()
+    n = 4
+    params = {"sensors": {"enabled": False}, "observation": {"mode": "state"}}
+    core = _core.BatchEnv(json.dumps(params), num_envs=n, seed=0)
+    core.reset()
+    plant = mod.NumpyAUV(n, drag_nodes=32)
+    worst = np.zeros(6)
+    for t in range(600):
+        a = np.array(
+            [
+                [0.3 * np.sin(0.05 * t), -0.2 * np.cos(0.03 * t)],
+                [1.0 if t < 10 else (-1.0 if 60 < t < 80 else 0.0), 0.5 if t < 10 else 0.0],
+                [0.1, 0.1] if t < 100 else [-0.1, -0.1],
+                [0.2 * np.sign(np.sin(0.1 * t)), -0.1],
+            ]
+        )
+        obs, reward, terminated, truncated, _ = core.step(a)
+        obs2, reward2, terminated2, truncated2 = plant.step(a)
+        states = np.stack([core.state(i) for i in range(n)])
+        worst = np.maximum(worst, np.abs(states - plant.s.T).max(axis=0))
+        assert not terminated.any() and not terminated2.any()
+    assert worst[3] < 1e-4, worst
+    assert worst[4] < 1e-12 and worst[5] < 1e-12, worst
+    assert np.abs(reward - reward2).max() < 1e-5
+    assert np.abs(obs - obs2).max() < 1e-5
+    # The trajectory did go somewhere: some environment dived and some ballast moved.
+    assert states[:, 3].max() > 10.0 and np.abs(states[:, 4]).max() > 0.5
