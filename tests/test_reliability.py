@@ -378,7 +378,7 @@ _kwargs = dict(
 )
 
 
-def _run(env, vector: bool, steps: int = 3) -> None:
+def _run(env, steps: int = 3) -> None:
     """reset + a few random steps: valid results, or a documented exception."""
     obs, info = env.reset(seed=0)
     assert np.isfinite(obs).all() and env.observation_space.contains(obs)
@@ -417,7 +417,7 @@ def test_random_keyword_arguments(data, vehicle, kw):
             outcomes.append(type(e))
             continue
         outcomes.append(None)
-        _run(env, vector=env is not None and isinstance(env, gym.vector.VectorEnv))
+        _run(env)
     # The same keyword arguments mean the same to both, and were not modified.
     assert outcomes[0] == outcomes[1], outcomes
     assert repr(kw) == repr(given_kw)
@@ -436,7 +436,7 @@ def test_random_vector_options(autoreset_mode, threads, num_envs):
         return
     except TypeError as e:  # PyO3's own argument conversion (threads: usize)
         pytest.fail(f"not a VBSGymError: {e!r}")
-    _run(env, vector=True)
+    _run(env)
 
 
 # -- threads ------------------------------------------------------------------------------------
