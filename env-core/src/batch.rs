@@ -6,7 +6,7 @@ use crate::auv::Auv;
 use crate::buoy::Buoy;
 use crate::error::{Error, Result};
 use crate::layout::{blocks_for, Lane, BLOCK, BLOCK_LEN};
-use crate::model::{rk4_block, BlockConditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
+use crate::model::{rk4_block, rk4_step, BlockConditions, Conditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
 use crate::params::{ObservationMode, Params, Vehicle};
 use crate::pump::{Pump, PumpState};
 use crate::rng::{self, Stream};
@@ -735,6 +735,9 @@ fn split<D: Dynamics>(
     );
 }
 
+/// Blocks with at most this many running lanes take the scalar path ([`step_lane`]).
+const SCALAR_LANES: usize = 2;
+
 /// The widest vector extension the block kernel may use, chosen once at run time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Simd {
@@ -901,6 +904,15 @@ fn step_block<D: Dynamics>(
     dim: usize,
     tanks: usize,
 ) {
+    // One or two environments: the scalar path, which skips the 16-lane arrays.
+    if run.iter().filter(|&&r| r).count() <= SCALAR_LANES {
+        for l in 0..BLOCK {
+            if run[l] {
+                step_lane(k, block, l, &mut rngs[l], actions, out, first + l, dim, tanks);
+            }
+        }
+        return;
+    }
     let p = k.params;
     let dt = p.timing.physics_step;
     let cap = p.vbs.tank_capacity;
@@ -911,6 +923,8 @@ fn step_block<D: Dynamics>(
     let mut cmd = [[0.0; BLOCK]; 2];
     let mut c = BlockConditions::default();
     let mut t0 = [0.0; BLOCK];
+    let mut payload_mass = [0.0; BLOCK];
+    let mut payload_time = [0.0; BLOCK];
     for l in 0..BLOCK {
         if !run[l] {
             continue;
@@ -947,34 +961,48 @@ fn step_block<D: Dynamics>(
         c.current_omega[l] = ln.current_omega;
         c.current_phase[l] = ln.current_phase;
         t0[l] = ln.steps * p.timing.control_period;
+        payload_mass[l] = ln.payload_mass;
+        payload_time[l] = ln.payload_time;
         lane[l] = ln;
     }
     // The physics runs over lanes 0..count only: a lone environment costs one lane, not a block.
     let count = run.iter().rposition(|&r| r).map_or(0, |l| l + 1);
     let (start_state, start_pumps) = (s, pumps);
     let mut energy = [0.0; BLOCK];
+    let count = count.min(BLOCK);
     for j in 0..k.substeps {
         let mut t = [0.0; LANES];
+        let mut pressure = [0.0; LANES];
+        let mut moved = [[0.0; LANES]; 2];
         let mut flow = [[0.0; LANES]; 2];
-        for l in 0..BLOCK {
-            if !run[l] {
-                continue;
-            }
-            let ln = &lane[l];
+        for l in 0..count {
             t[l] = t0[l] + j as f64 * dt;
-            c.released_mass[l] = if ln.payload_mass > 0.0 && t[l] >= ln.payload_time {
-                ln.payload_mass
+            c.released_mass[l] = if payload_mass[l] > 0.0 && t[l] >= payload_time[l] {
+                payload_mass[l]
             } else {
                 0.0
             };
             // The pump sees the pressure at mid-step, so its pressure limit (which varies over a
             // few metres) is second-order accurate in the physics step, like the rest.
-            let pressure = water.pressure(ln.water_density, s[Z][l] + 0.5 * dt * s[W][l]);
+            pressure[l] = water.pressure(c.water_density[l], s[Z][l] + 0.5 * dt * s[W][l]);
+        }
+        // The valve and slew phases branch, lane by lane; the limits and the power are lane loops.
+        for l in 0..BLOCK {
+            if !run[l] {
+                continue;
+            }
             for tank in 0..D::TANKS {
-                flow[tank][l] = k
-                    .pump
-                    .advance(&mut pumps[tank][l], cmd[tank][l], s[M1 + tank][l], pressure, dt);
-                energy[l] += k.pump.power(flow[tank][l], pressure, ln.water_density) * dt;
+                moved[tank][l] = k.pump.phases(&mut pumps[tank][l], cmd[tank][l], dt);
+            }
+        }
+        for tank in 0..D::TANKS {
+            for l in 0..count {
+                let (end_flow, mean) =
+                    k.pump
+                        .limit(pumps[tank][l].flow, moved[tank][l], s[M1 + tank][l], pressure[l], dt);
+                pumps[tank][l].flow = end_flow;
+                flow[tank][l] = mean;
+                energy[l] += k.pump.power(mean, pressure[l], c.water_density[l]) * dt;
             }
         }
         rk4_block(k.dynamics, &c, &mut s, &flow, &t, dt, cap, count);
@@ -993,35 +1021,140 @@ fn step_block<D: Dynamics>(
             start_state[M1][l],
             start_state[M2][l],
         ];
-        let ln = &mut lane[l];
-        let row = finish_lane(
+        finish_and_write(
             k,
-            ln,
+            block,
+            l,
+            &mut lane[l],
             &mut rngs[l],
             (state, [pumps[0][l], pumps[1][l]], energy[l]),
             (start, [start_pumps[0][l], start_pumps[1][l]]),
+            out,
+            i,
+            dim,
+            tanks,
         );
-        ln.store(block, l);
-        write_obs(p, k.pump, ln, &row.readings, &mut out.obs[i * dim..(i + 1) * dim]);
-        out.reward[i] = row.reward;
-        out.terminated[i] = row.terminated;
-        out.truncated[i] = row.truncated;
-        out.depth[i] = ln.depth;
-        out.heave_velocity[i] = ln.heave_velocity;
-        out.pitch[i] = ln.pitch;
-        out.pitch_rate[i] = ln.pitch_rate;
-        let flows = [ln.flow1, ln.flow2];
-        let ballast = [ln.ballast1, ln.ballast2];
-        for t in 0..tanks {
-            out.ballast[i * tanks + t] = ballast[t];
-            out.pump_flow[i * tanks + t] = flows[t];
-        }
-        out.step_energy[i] = row.energy;
-        out.depth_error[i] = ln.depth - ln.target_depth;
-        out.reward_depth[i] = row.reward_terms[0];
-        out.reward_energy[i] = row.reward_terms[1];
-        out.reward_pitch[i] = row.reward_terms[2];
     }
+}
+
+/// After the physics of lane `l` (environment `i`): finish it, store it back into its block and
+/// write its rows of the outputs.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn finish_and_write<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    block: &mut [f64],
+    l: usize,
+    ln: &mut Lane,
+    rng: &mut Stream,
+    end: (State, [PumpState; 2], f64),
+    start: (State, [PumpState; 2]),
+    out: &mut StepBuffers<'_>,
+    i: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    let p = k.params;
+    let row = finish_lane(k, ln, rng, end, start);
+    ln.store(block, l);
+    write_obs(p, k.pump, ln, &row.readings, &mut out.obs[i * dim..(i + 1) * dim]);
+    out.reward[i] = row.reward;
+    out.terminated[i] = row.terminated;
+    out.truncated[i] = row.truncated;
+    out.depth[i] = ln.depth;
+    out.heave_velocity[i] = ln.heave_velocity;
+    out.pitch[i] = ln.pitch;
+    out.pitch_rate[i] = ln.pitch_rate;
+    let flows = [ln.flow1, ln.flow2];
+    let ballast = [ln.ballast1, ln.ballast2];
+    for t in 0..tanks {
+        out.ballast[i * tanks + t] = ballast[t];
+        out.pump_flow[i * tanks + t] = flows[t];
+    }
+    out.step_energy[i] = row.energy;
+    out.depth_error[i] = ln.depth - ln.target_depth;
+    out.reward_depth[i] = row.reward_terms[0];
+    out.reward_energy[i] = row.reward_terms[1];
+    out.reward_pitch[i] = row.reward_terms[2];
+}
+
+/// One control step of lane `l` alone, with the scalar model: the same arithmetic as the block
+/// path (the block derivatives equal the scalar ones bit for bit, and [`rk4_block`] is
+/// [`rk4_step`] lane by lane), without the block's 16-lane arrays. For blocks with one or two
+/// running lanes (a single environment, the last block of a batch, a masked step).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn step_lane<D: Dynamics>(
+    k: &Kernel<'_, D>,
+    block: &mut [f64],
+    l: usize,
+    rng: &mut Stream,
+    actions: &[f64],
+    out: &mut StepBuffers<'_>,
+    i: usize,
+    dim: usize,
+    tanks: usize,
+) {
+    let p = k.params;
+    let dt = p.timing.physics_step;
+    let cap = p.vbs.tank_capacity;
+    let water = k.dynamics.water();
+    let mut ln = Lane::load(block, l);
+    let mut s = [
+        ln.heave_velocity,
+        ln.pitch_rate,
+        ln.pitch,
+        ln.depth,
+        ln.ballast1,
+        ln.ballast2,
+    ];
+    let mut pumps = [
+        PumpState {
+            flow: ln.flow1,
+            valve: ln.valve1,
+            switch_left: ln.switch_left1,
+            switch_to: ln.switch_to1,
+        },
+        PumpState {
+            flow: ln.flow2,
+            valve: ln.valve2,
+            switch_left: ln.switch_left2,
+            switch_to: ln.switch_to2,
+        },
+    ];
+    let mut cmd = [0.0; 2];
+    for t in 0..tanks {
+        cmd[t] = actions[i * tanks + t].clamp(-1.0, 1.0);
+    }
+    let mut c = Conditions {
+        drag_coefficient: ln.drag_coefficient,
+        cg_z: ln.cg_z,
+        trim_mass: ln.trim_mass,
+        water_density: ln.water_density,
+        current_amplitude: ln.current_amplitude,
+        current_omega: ln.current_omega,
+        current_phase: ln.current_phase,
+        released_mass: 0.0,
+    };
+    let t0 = ln.steps * p.timing.control_period;
+    let start = (s, pumps);
+    let mut energy = 0.0;
+    for j in 0..k.substeps {
+        let t = t0 + j as f64 * dt;
+        c.released_mass = if ln.payload_mass > 0.0 && t >= ln.payload_time {
+            ln.payload_mass
+        } else {
+            0.0
+        };
+        let pressure = water.pressure(ln.water_density, s[Z] + 0.5 * dt * s[W]);
+        let mut flow = [0.0; 2];
+        for tank in 0..D::TANKS {
+            flow[tank] = k.pump.advance(&mut pumps[tank], cmd[tank], s[M1 + tank], pressure, dt);
+            energy += k.pump.power(flow[tank], pressure, ln.water_density) * dt;
+        }
+        rk4_step(k.dynamics, &c, &mut s, &flow, t, dt, cap);
+    }
+    finish_and_write(k, block, l, &mut ln, rng, (s, pumps, energy), start, out, i, dim, tanks);
 }
 
 /// Results of one lane's step besides its new state.

@@ -206,23 +206,17 @@ impl DragTable {
             // not fit in memory).
             j[l] = unsafe { uc.to_int_unchecked::<i32>() }.min(self.nodes.len() as i32 - 2);
         }
-        let mut n0 = [[0.0; LANES]; 8];
-        let mut n1 = [[0.0; LANES]; 8];
+        // One pass per lane: the two table rows are read where they are used (no transposed
+        // copies, which cost more than the arithmetic).
         for l in 0..count {
             // SAFETY: 0 <= j <= len - 2 (u is clamped to [0, len - 1] and j capped), so j and
             // j + 1 index the table.
-            let (a, b) = unsafe {
+            let (n0, n1) = unsafe {
                 (
                     self.nodes.get_unchecked(j[l] as usize),
                     self.nodes.get_unchecked(j[l] as usize + 1),
                 )
             };
-            for k in 0..8 {
-                n0[k][l] = a[k];
-                n1[k][l] = b[k];
-            }
-        }
-        for l in 0..count {
             let t = u[l] - j[l] as f64;
             let t2 = t * t;
             let t3 = t2 * t;
@@ -233,7 +227,7 @@ impl DragTable {
             let sq = qe[l].signum();
             let mut f = [0.0; 4];
             for k in 0..4 {
-                let lower = h00 * n0[k][l] + h10 * n0[4 + k][l] + h01 * n1[k][l] + h11 * n1[4 + k][l];
+                let lower = h00 * n0[k] + h10 * n0[4 + k] + h01 * n1[k] + h11 * n1[4 + k];
                 f[k] = sq * (2.0 * lower - self.total[k]);
             }
             let (a, b, c) = (w_r[l] * w_r[l], -2.0 * w_r[l] * qe[l], qe[l] * qe[l]);

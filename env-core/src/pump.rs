@@ -57,7 +57,7 @@ impl Pump {
     }
 
     /// Fraction of max_flow the pump can expel against gauge pressure p (Pa).
-    #[inline]
+    #[inline(always)]
     pub fn expel_fraction(&self, pressure: f64) -> f64 {
         ((self.rated_pressure - pressure) / (self.rated_pressure * (1.0 - self.knee))).clamp(0.0, 1.0)
     }
@@ -69,6 +69,16 @@ impl Pump {
     /// depend on the step length. The tank stays in [-cap, cap].
     #[inline]
     pub fn advance(&self, st: &mut PumpState, command: f64, ballast: f64, pressure: f64, dt: f64) -> f64 {
+        let moved = self.phases(st, command, dt);
+        let (flow, mean) = self.limit(st.flow, moved, ballast, pressure, dt);
+        st.flow = flow;
+        mean
+    }
+
+    /// The valve and slew phases of [`Pump::advance`]: updates the state and returns the water
+    /// moved over the step (kg), before the pressure and tank limits.
+    #[inline(always)]
+    pub fn phases(&self, st: &mut PumpState, command: f64, dt: f64) -> f64 {
         let target = command * self.max_flow;
         let want = if target > 0.0 {
             VALVE_FLOOD
@@ -133,23 +143,33 @@ impl Pump {
             }
             break;
         }
+        moved
+    }
+
+    /// The pressure and tank limits of [`Pump::advance`]: from the pump's flow at the end of the
+    /// phases and the water they moved, (the new end flow, the mean flow over the step).
+    /// Branch-free, so that a loop over the lanes of a block vectorises.
+    #[inline(always)]
+    pub fn limit(&self, flow: f64, moved: f64, ballast: f64, pressure: f64, dt: f64) -> (f64, f64) {
         let mut mean = moved / dt;
         // A positive-displacement pump stalls against the head: cap the expelling flow.
         let expel_limit = -self.max_flow * self.expel_fraction(pressure);
-        st.flow = st.flow.max(expel_limit);
+        let flow = flow.max(expel_limit);
         mean = mean.max(expel_limit);
         // Flow stops at full and at empty.
         let hi = ((self.capacity - ballast) / dt).max(0.0);
         let lo = ((-self.capacity - ballast) / dt).min(0.0);
-        if mean >= hi || mean <= lo {
-            st.flow = 0.0;
-        }
-        mean.clamp(lo, hi)
+        let flow = if mean >= hi || mean <= lo { 0.0 } else { flow };
+        // mean.clamp(lo, hi), spelt out (lo <= 0 <= hi always) so that no assertion is left in
+        // the lane loop.
+        let mean = if mean < lo { lo } else { mean };
+        let mean = if mean > hi { hi } else { mean };
+        (flow, mean)
     }
 
     /// Electrical power (W) of a pump delivering `flow` at gauge pressure `pressure` in water of
     /// density `density`: P = P0 |Q|/Qmax + p_head |Q| / (rho eta), p_head = p when expelling.
-    #[inline]
+    #[inline(always)]
     pub fn power(&self, flow: f64, pressure: f64, density: f64) -> f64 {
         let q = flow.abs();
         let head = if flow < 0.0 { pressure } else { 0.0 };

@@ -62,11 +62,16 @@ pub fn sincos(x: f64) -> (f64, f64) {
     let n_int = if n.is_nan() { 0.0 } else { n };
     // SAFETY: n_int is finite and within i32 (|n| <= 1e9 by the clamp above).
     let q = unsafe { n_int.to_int_unchecked::<i32>() } & 3;
+    // The negations are sign-bit flips (what `-x` is) from bits of q, and the swap a select:
+    // no switch on q, which would keep the lane loop scalar.
     let swap = q & 1 == 1;
     let (sin, cos) = if swap { (c, s) } else { (s, c) };
-    let sin = if q == 2 || q == 3 { -sin } else { sin };
-    let cos = if q == 1 || q == 2 { -cos } else { cos };
-    (sin, cos)
+    let sin_sign = ((q as u64) & 2) << 62;
+    let cos_sign = (((q + 1) as u64) & 2) << 62;
+    (
+        f64::from_bits(sin.to_bits() ^ sin_sign),
+        f64::from_bits(cos.to_bits() ^ cos_sign),
+    )
 }
 
 /// sin x.

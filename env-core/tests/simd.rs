@@ -69,3 +69,81 @@ fn every_kernel_gives_the_same_bits() {
         }
     }
 }
+
+/// Blocks with one or two running lanes take the scalar path, full blocks the vector kernel:
+/// environment i of a batch of 18 (a full block, then a block of two) steps exactly as a lone
+/// environment seeded with seed + i.
+#[test]
+fn lone_lanes_and_full_blocks_agree() {
+    for p in scenarios() {
+        let n = 18;
+        let per_env = |bits: &[u64], n: usize, i: usize, steps: usize, env: &BatchEnv| -> Vec<u64> {
+            // Rows of environment i out of a trajectory of n environments.
+            let dim = env.obs_dim();
+            let tanks = env.tanks();
+            let per_step = n * dim + 6 * n + 2 * n * tanks;
+            let mut rows = vec![];
+            for k in 0..steps {
+                let base = k * per_step;
+                rows.extend_from_slice(&bits[base + i * dim..base + (i + 1) * dim]);
+                let mut off = base + n * dim;
+                for _ in 0..5 {
+                    rows.push(bits[off + i]);
+                    off += n;
+                }
+                for _ in 0..2 {
+                    rows.extend_from_slice(&bits[off + i * tanks..off + (i + 1) * tanks]);
+                    off += n * tanks;
+                }
+                rows.push(bits[off + i]);
+            }
+            rows
+        };
+        let steps = 60;
+        let batch = trajectory_seeded(&p, n, 7, steps, n);
+        let shape = BatchEnv::new(p.clone(), 1, 0).unwrap();
+        for i in [0, 5, 15, 16, 17] {
+            let lone = trajectory_seeded(&p, 1, 7 + i as u64, steps, n);
+            assert!(
+                per_env(&batch, n, i, steps, &shape) == lone,
+                "environment {i} of {n} differs from a lone one ({:?})",
+                p.vehicle
+            );
+        }
+    }
+}
+
+/// As [`trajectory`], with environment i's actions taken from a batch of `width` (so that a lone
+/// environment seeded with seed + i gets the same commands as environment i of the batch).
+fn trajectory_seeded(p: &Params, n: usize, seed: u64, steps: usize, width: usize) -> Vec<u64> {
+    let mut env = BatchEnv::new(p.clone(), n, seed).unwrap();
+    let tanks = env.tanks();
+    let offset = (seed - 7) as usize;
+    let mut out = StepOutput::new(&env);
+    let mut bits = vec![];
+    for k in 0..steps {
+        let all: Vec<f64> = (0..tanks * width)
+            .map(|j| (((j * 7 + k * 13) % 17) as f64 / 8.0 - 1.0) * 1.1)
+            .collect();
+        let actions = if n == 1 {
+            all[offset * tanks..(offset + 1) * tanks].to_vec()
+        } else {
+            all
+        };
+        env.step(&actions, out.buffers()).unwrap();
+        bits.extend(out.obs.iter().map(|x| x.to_bits() as u64));
+        bits.extend(
+            out.reward
+                .iter()
+                .chain(&out.depth)
+                .chain(&out.heave_velocity)
+                .chain(&out.pitch)
+                .chain(&out.pitch_rate)
+                .chain(&out.ballast)
+                .chain(&out.pump_flow)
+                .chain(&out.step_energy)
+                .map(|x| x.to_bits()),
+        );
+    }
+    bits
+}
