@@ -50,7 +50,7 @@ test-python: develop
 
 # The shipped policy (agents/policies/, see its README) beside the LQR, the LQG and the PID on the
 # eval suite: prints the table, writes runs/demo/eval.json and trace plots runs/demo/trace_*.png.
-DEMO_POLICY := agents/policies/ppo_residual_lqr.zip@agents/policies/ppo_residual_lqr_vecnormalize.pkl
+DEMO_POLICY := agents/policies/ppo_lqr_gains.zip@agents/policies/ppo_lqr_gains_vecnormalize.pkl
 demo: develop
 	mkdir -p runs/demo
 	$(VENV)/bin/vbs-gym eval --policy $(DEMO_POLICY) --policy lqr --policy lqg --policy pid \

@@ -106,24 +106,64 @@ def _make_residual_policy():
         a learned residual over a fixed linear state feedback ``G`` (2 x obs_dim, on the env's
         scaled observation). With ``base="lqr"`` (default) ``G`` is the paper's digital LQR
         on the observation (:func:`lqr_obs_gain`), so the untrained policy is the LQR; the
-        residual head starts near zero. ``base_gain`` gives ``G`` explicitly."""
+        residual head starts near zero. ``base_gain`` gives ``G`` explicitly.
 
-        def __init__(self, *args, base: str = "lqr", base_gain: Any = None, **kwargs):
+        With ``learn_gain=True`` the gain itself is learned too, as ``G * exp(gain_lr_scale *
+        S)`` with ``S`` (2 x obs_dim, a parameter, zero at the start) an element-wise log scale:
+        PPO can then turn each feedback gain down (or up) directly; ``gain_lr_scale`` makes
+        those steps larger than the MLP's. With ``residual=False`` the MLP head is left out: the
+        policy is the learned linear feedback ``clip(G exp(gain_lr_scale S) obs)`` alone.
+        The critic is an MLP either way."""
+
+        def __init__(
+            self,
+            *args,
+            base: str = "lqr",
+            base_gain: Any = None,
+            learn_gain: bool = False,
+            gain_lr_scale: float = 10.0,
+            residual: bool = True,
+            **kwargs,
+        ):
+            self._init_learn_gain = bool(learn_gain)
+            self._init_shape = None
             super().__init__(*args, **kwargs)
             if base_gain is None:
                 base_gain = lqr_obs_gain() if base == "lqr" else np.zeros((2, self.observation_space.shape[0]))
             self.base = base
+            self.learn_gain = bool(learn_gain)
+            self.gain_lr_scale = float(gain_lr_scale)
+            self.residual = bool(residual)
             self.register_buffer("base_gain", torch.as_tensor(np.asarray(base_gain, dtype=np.float32)))
             self._cur_obs = None
 
+        def _build(self, lr_schedule) -> None:
+            # The log gain scale must exist before the optimiser is made (in _build).
+            if self._init_learn_gain:
+                n = int(np.prod(self.observation_space.shape))
+                self.gain_log_scale = torch.nn.Parameter(torch.zeros(2, n))
+            super()._build(lr_schedule)
+
         def _get_constructor_parameters(self):
             data = super()._get_constructor_parameters()
-            data.update(base=self.base, base_gain=self.base_gain.cpu().numpy().tolist())
+            data.update(
+                base=self.base,
+                base_gain=self.base_gain.cpu().numpy().tolist(),
+                learn_gain=self.learn_gain,
+                gain_lr_scale=self.gain_lr_scale,
+                residual=self.residual,
+            )
             return data
+
+        def gain(self):
+            """The feedback gain applied now (2 x obs_dim)."""
+            if self.learn_gain:
+                return self.base_gain * torch.exp(self.gain_lr_scale * self.gain_log_scale)
+            return self.base_gain
 
         def base_action(self, obs):
             x = torch.flatten(obs.float(), start_dim=1)
-            return torch.clamp(x @ self.base_gain.T, -1.0, 1.0)
+            return torch.clamp(x @ self.gain().T, -1.0, 1.0)
 
         def forward(self, obs, deterministic: bool = False):
             self._cur_obs = obs
@@ -138,7 +178,9 @@ def _make_residual_policy():
             return super().get_distribution(obs)
 
         def _get_action_dist_from_latent(self, latent_pi):
-            mean = self.action_net(latent_pi) + self.base_action(self._cur_obs)
+            mean = self.base_action(self._cur_obs)
+            if self.residual:
+                mean = mean + self.action_net(latent_pi)
             return self.action_dist.proba_distribution(mean, self.log_std)
 
     ResidualLQRPolicy.__module__ = __name__
@@ -397,9 +439,13 @@ def train(
     eval_freq: int | None = None,
     n_envs: int | None = None,
     hyperparams: Mapping[str, Any] | None = None,
+    init_from: str | os.PathLike | None = None,
 ) -> dict[str, Any]:
     """Train ``algo`` (``"ppo"`` or ``"sac"``) with the hyperparameters of ``config`` (a YAML
-    path or a dict); returns ``run.json``'s content (paths, seed, timesteps, wall time)."""
+    path or a dict); returns ``run.json``'s content (paths, seed, timesteps, wall time).
+    ``init_from``: a model ``.zip`` of the same algorithm and policy whose parameters (policy
+    and optimiser) the run starts from (a second training stage, e.g. with other reward
+    weights); the VecNormalize statistics start afresh."""
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
@@ -462,6 +508,9 @@ def train(
         **kwargs,
     )
 
+    if init_from is not None:
+        model.set_parameters(os.fspath(init_from), exact_match=True, device="cpu")
+
     callbacks = []
     ck = int(float(hp.get("checkpoint_freq", 0) or 0))
     if ck:
@@ -499,6 +548,7 @@ def train(
         "threads": threads,
         "model": model_path,
         "vecnormalize": stats_path,
+        "init_from": None if init_from is None else os.fspath(init_from),
         "command": " ".join(sys.argv),
     }
     with open(os.path.join(out, "run.json"), "w", encoding="utf-8") as f:
@@ -526,6 +576,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="KEY:VALUE",
         help="override hyperparameters of the config (rl-zoo3 style, VALUE in YAML), e.g. learning_starts:500",
     )
+    p.add_argument("--init-from", default=None, metavar="ZIP", help="start from this model's parameters")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
     p.add_argument("--progress", dest="progress", action="store_true", default=None, help="SB3's progress bar")
     p.add_argument("--no-progress", dest="progress", action="store_false")
@@ -568,6 +619,7 @@ def run_args(args: argparse.Namespace) -> int:
         eval_freq=args.eval_freq,
         n_envs=args.n_envs,
         hyperparams=_parse_hyperparams(args.hyperparams),
+        init_from=args.init_from,
     )
     print(json.dumps({k: run[k] for k in ("algo", "seed", "timesteps", "wall_s", "model", "vecnormalize")}, indent=2))
     return 0

@@ -1,0 +1,126 @@
+"""The training scripts (SB3 PPO and SAC, torchrl PPO) for a few thousand steps, and the shipped
+policy through ``vbs-gym eval``."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+AGENTS = ROOT / "agents"
+POLICY = AGENTS / "policies" / "ppo_lqr_gains.zip"
+STATS = AGENTS / "policies" / "ppo_lqr_gains_vecnormalize.pkl"
+VBS_GYM = [sys.executable, "-m", "vbs_gym"]
+
+pytest.importorskip("stable_baselines3")
+
+
+def _run(cmd, timeout=240):
+    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env)
+    assert p.returncode == 0, f"{cmd} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}"
+    return p
+
+
+def test_train_ppo_cli(tmp_path):
+    """`vbs-gym train --algo ppo` (the subcommand) writes a model, statistics, an evaluation and a
+    checkpoint, and the model loads and acts."""
+    out = tmp_path / "ppo"
+    _run(VBS_GYM + [
+        "train", "--algo", "ppo", "--config", str(AGENTS / "configs" / "ppo.yaml"), "--timesteps", "2048",
+        "--n-envs", "8", "--out", str(out), "--seed", "3", "--no-progress", "-v", "0",
+        "--hyperparams", "n_steps:128", "batch_size:256", "n_epochs:2", "eval_freq:1024", "eval_episodes:2",
+        "checkpoint_freq:1024",
+    ])
+    from stable_baselines3 import PPO
+
+    model = PPO.load(out / "model.zip", device="cpu")
+    a, _ = model.predict(np.zeros((3, 9), dtype=np.float32), deterministic=True)
+    assert a.shape == (3, 2)
+    assert (out / "vecnormalize.pkl").exists()
+    assert (out / "best" / "model.zip").exists()
+    assert list((out / "checkpoints").glob("ppo_*_steps.zip"))
+    lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
+    assert lines and "nominal/energy_wh" in lines[-1]
+    run = json.loads((out / "run.json").read_text())
+    assert run["seed"] == 3 and run["timesteps"] >= 2048 and run["algo"] == "ppo"
+    assert list((out / "tb").rglob("events.out.tfevents.*"))
+
+
+def test_train_sac_script(tmp_path):
+    """agents/train_sb3.py --algo sac: gradient steps run (learning_starts lowered) and the
+    model loads."""
+    out = tmp_path / "sac"
+    _run([
+        sys.executable, str(AGENTS / "train_sb3.py"), "--algo", "sac", "--config", str(AGENTS / "configs" / "sac.yaml"),
+        "--timesteps", "2000", "--n-envs", "8", "--out", str(out), "--no-progress", "-v", "0", "--eval-freq", "0",
+        "--no-tensorboard", "--hyperparams", "learning_starts:400", "batch_size:64", "buffer_size:10000",
+    ])
+    from stable_baselines3 import SAC
+
+    model = SAC.load(out / "model.zip", device="cpu")
+    assert model.num_timesteps >= 2000
+    a, _ = model.predict(np.zeros((2, 9), dtype=np.float32), deterministic=True)
+    assert a.shape == (2, 2) and np.all(np.abs(a) <= 1)
+
+
+def test_train_torchrl_script(tmp_path):
+    """agents/train_torchrl.py: a few thousand frames; the saved deterministic module loads and
+    `vbs_gym.evaluate` runs it."""
+    pytest.importorskip("torchrl")
+    out = tmp_path / "trl"
+    _run([
+        sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(AGENTS / "configs" / "torchrl_ppo.yaml"),
+        "--timesteps", "2048", "--n-envs", "16", "--out", str(out), "--eval-freq", "0",
+    ])
+    import torch
+
+    module = torch.load(out / "policy.pt", map_location="cpu", weights_only=False)
+    assert list(module.in_keys) == ["observation"]
+    import vbs_gym
+
+    res = vbs_gym.evaluate([str(out / "policy.pt")], ["nominal"], episodes=2, max_episode_steps=50)
+    assert res.rows[0]["energy_wh"] is not None
+    assert json.loads((out / "run.json").read_text())["timesteps"] >= 2048
+
+
+def test_residual_policy_starts_as_the_lqr():
+    """lqr_obs_gain is the LQR baseline on the observation, and an untrained ResidualLQRPolicy
+    acts as the LQR."""
+    import torch
+    from stable_baselines3 import PPO
+
+    from vbs_gym.baselines import LQR
+    from vbs_gym.sb3 import VBSVecEnv
+    from vbs_gym.train import DepthFeatures, ResidualLQRPolicy, lqr_obs_gain
+
+    torch.set_num_threads(1)
+    rng = np.random.default_rng(0)
+    obs = rng.uniform(-0.01, 0.01, size=(16, 9))
+    obs[:, 1] = rng.uniform(0.1, 0.6, size=16)
+    obs[:4, 0] = [-0.6, 0.3, -0.002, 0.001]  # saturated and unsaturated commands
+    g = lqr_obs_gain()
+    lqr = LQR(num_envs=16)
+    np.testing.assert_allclose(np.clip(obs @ g.T, -1, 1), lqr(obs), atol=1e-5)
+    model = PPO(ResidualLQRPolicy, VBSVecEnv(2), n_steps=8, batch_size=16, device="cpu",
+                policy_kwargs=dict(features_extractor_class=DepthFeatures))
+    a, _ = model.predict(obs.astype(np.float32), deterministic=True)
+    np.testing.assert_allclose(a, lqr(obs), atol=0.05)  # the residual head starts near zero
+
+
+def test_shipped_policy_eval():
+    """The shipped policy (agents/policies) through `vbs-gym eval` on one scenario."""
+    assert POLICY.exists() and STATS.exists(), "agents/policies/ must hold the shipped policy"
+    p = _run(VBS_GYM + ["eval", "--policy", f"{POLICY}@{STATS}", "--policy", "lqr", "--scenario", "nominal",
+                        "--episodes", "4", "--no-progress", "--json", os.devnull])
+    rows = [line.split() for line in p.stdout.splitlines() if line.startswith((POLICY.name, "lqr "))]
+    assert [r[0] for r in rows] == [POLICY.name, "lqr"], p.stdout
+    ours = rows[0]
+    assert ours[1] == "nominal" and ours[2] != "-"  # arrived: an RMSE
+    assert float(ours[7]) == 1.0  # every episode ends within 1 m of the target
