@@ -41,12 +41,14 @@ LABELS = {
     "numpy": "NumPy-vectorised",
 }
 
-# Floating-point operations per environment-step, counted from env-core's code for the default
-# AUV (add, subtract, multiply, divide, compare-select and min/max each count one): per RK4 stage
-# and lane sincos 31, drag integrals 46, force/moment/derivatives 41 (118); per physics step four
-# stages (472), the RK4 combinations and surface condition 48, two pumps 2 x 30 and energy 16
-# (596); ten physics steps per control step plus sensors, reward and observation (~150).
-FLOPS_PER_ENV_STEP = 6100
+# Floating-point operations per environment-step of the default AUV, counted from env-core's code
+# (add, subtract, multiply, divide, compare-select, min/max and conversions each count one; the
+# loop-invariant products the compiler hoists are not counted). Per RK4 stage and lane: sincos 54,
+# drag integrals 82, force, moment and derivatives 59 (195); per physics step four stages (780),
+# the RK4 combinations and the surface condition 90, two pumps with their power 90 and the
+# pressure 6 (966); ten physics steps per control step (9660), plus the sensors (four Box-Muller
+# pairs), reward and observation (~350).
+FLOPS_PER_ENV_STEP = 10_000
 
 
 def repo_root() -> Path | None:
