@@ -1,6 +1,7 @@
 """``vbs-gym bench``: environment-steps per second of every way to step the plant.
 
-Rows (each figure the median of several timed runs, after a warm-up step):
+Rows (each figure the median of several timed runs after a warm-up step; the runs of the thread
+counts of one row alternate):
 
 - ``rust``: the batched stepper without Python (the release ``throughput`` example of env-core,
   built with cargo if it is missing),
@@ -112,22 +113,6 @@ def _median(xs: list[float]) -> float:
     return float(statistics.median(xs))
 
 
-def _timed(step: Callable[[], Any], target_s: float, repeats: int, max_steps: int) -> dict[str, Any]:
-    """Warm up, pick a step count that takes about target_s, and time `repeats` runs of it."""
-    step()
-    t0 = time.perf_counter()
-    step()
-    one = max(time.perf_counter() - t0, 1e-7)
-    steps = int(min(max(target_s / one, 1), max_steps))
-    runs = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            step()
-        runs.append((time.perf_counter() - t0) / steps)
-    return {"steps": steps, "seconds_per_step": runs}
-
-
 # --- the rows ----------------------------------------------------------------------------------
 
 
@@ -150,16 +135,41 @@ def throughput_binary(build: bool = True) -> Path | None:
     return exe if exe.is_file() else None
 
 
-def bench_rust(exe: Path, n: int, threads: int, target_s: float, repeats: int) -> dict[str, Any]:
-    # A short calibration run, then one process with `repeats` timed runs of the chosen length.
-    probe = subprocess.run([str(exe), str(n), "2", str(threads), "1", "--json"], capture_output=True, text=True, check=True)
-    rate = json.loads(probe.stdout)["median"]
-    steps = int(min(max(target_s * rate / n, 2), 100_000))
-    out = subprocess.run(
-        [str(exe), str(n), str(steps), str(threads), str(repeats), "--json"], capture_output=True, text=True, check=True
-    )
-    r = json.loads(out.stdout)
-    return {"steps": steps, "seconds_per_step": [n / x for x in r["rates"]], "simd": r["simd"]}
+class _Prepared:
+    """One configuration, ready to time: `run()` times one run and returns seconds per step."""
+
+    def __init__(self, run: Callable[[], float], steps: int, close: Callable[[], Any] = lambda: None, **extra):
+        self.run, self.steps, self.close, self.extra = run, steps, close, extra
+
+
+def _python_run(step: Callable[[], Any], target_s: float, max_steps: int = 100_000, close=lambda: None) -> _Prepared:
+    """Warm up, pick a step count that takes about target_s, and return a timer of that many."""
+    step()
+    t0 = time.perf_counter()
+    step()
+    one = max(time.perf_counter() - t0, 1e-7)
+    steps = int(min(max(target_s / one, 1), max_steps))
+
+    def run() -> float:
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            step()
+        return (time.perf_counter() - t0) / steps
+
+    return _Prepared(run, steps, close)
+
+
+def prepare_rust(exe: Path, n: int, threads: int, target_s: float) -> _Prepared:
+    # A short calibration run picks the step count; each timed run is then one process.
+    def call(steps: int) -> dict[str, Any]:
+        out = subprocess.run(
+            [str(exe), str(n), str(steps), str(threads), "1", "--json"], capture_output=True, text=True, check=True
+        )
+        return json.loads(out.stdout)
+
+    probe = call(2)
+    steps = int(min(max(target_s * probe["median"] / n, 2), 100_000))
+    return _Prepared(lambda: n / call(steps)["median"], steps, simd=probe["simd"])
 
 
 def _actions(n: int):
@@ -169,31 +179,25 @@ def _actions(n: int):
     return (((k * 37) % 200) / 100.0 - 1.0).reshape(n, 2).astype(np.float32)
 
 
-def bench_vector(n: int, threads: int, target_s: float, repeats: int) -> dict[str, Any]:
+def prepare_vector(n: int, threads: int, target_s: float) -> _Prepared:
     from .vector import VBSHoverVectorEnv
 
     env = VBSHoverVectorEnv(num_envs=n, threads=threads)
     env.reset(seed=0)
     a = _actions(n)
-    try:
-        return _timed(lambda: env.step(a), target_s, repeats, 100_000)
-    finally:
-        env.close()
+    return _python_run(lambda: env.step(a), target_s, close=env.close)
 
 
-def bench_sb3(n: int, threads: int, target_s: float, repeats: int) -> dict[str, Any]:
+def prepare_sb3(n: int, threads: int, target_s: float) -> _Prepared:
     from .sb3 import VBSVecEnv
 
     env = VBSVecEnv(n, threads=threads)
     env.reset()
     a = _actions(n)
-    try:
-        return _timed(lambda: env.step(a), target_s, repeats, 100_000)
-    finally:
-        env.close()
+    return _python_run(lambda: env.step(a), target_s, close=env.close)
 
 
-def bench_sync(n: int, target_s: float, repeats: int) -> dict[str, Any]:
+def prepare_sync(n: int, target_s: float) -> _Prepared:
     import gymnasium as gym
 
     import vbs_gym  # noqa: F401  (registers the ids)
@@ -201,10 +205,7 @@ def bench_sync(n: int, target_s: float, repeats: int) -> dict[str, Any]:
     env = gym.vector.SyncVectorEnv([lambda: gym.make("VBSHover-v0") for _ in range(n)])
     env.reset(seed=0)
     a = _actions(n)
-    try:
-        return _timed(lambda: env.step(a), target_s, repeats, 100_000)
-    finally:
-        env.close()
+    return _python_run(lambda: env.step(a), target_s, close=env.close)
 
 
 def _numpy_plant():
@@ -219,13 +220,13 @@ def _numpy_plant():
     return numpy_plant
 
 
-def bench_numpy(n: int, target_s: float, repeats: int) -> dict[str, Any] | None:
+def prepare_numpy(n: int, target_s: float) -> _Prepared | None:
     mod = _numpy_plant()
     if mod is None:
         return None
     env = mod.NumpyAUV(n)
     a = _actions(n)
-    return _timed(lambda: env.step(a), target_s, repeats, 100_000)
+    return _python_run(lambda: env.step(a), target_s)
 
 
 def call_overhead(target_s: float, repeats: int) -> dict[str, float]:
@@ -241,14 +242,14 @@ def call_overhead(target_s: float, repeats: int) -> dict[str, float]:
     env = gym.make("VBSHover-v0")
     env.reset(seed=0)
     a = _actions(1)[0]
-    r = _timed(lambda: env.step(a), target_s, repeats, 1_000_000)
-    out["gym_make_step_us"] = 1e6 * _median(r["seconds_per_step"])
+    p = _python_run(lambda: env.step(a), target_s, 1_000_000)
+    out["gym_make_step_us"] = 1e6 * _median([p.run() for _ in range(repeats)])
     env.close()
     core = _core.BatchEnv(num_envs=1)
     core.reset()
     a2 = _actions(1)
-    r = _timed(lambda: core.step(a2), target_s, repeats, 1_000_000)
-    out["core_binding_step_us"] = 1e6 * _median(r["seconds_per_step"])
+    p = _python_run(lambda: core.step(a2), target_s, 1_000_000)
+    out["core_binding_step_us"] = 1e6 * _median([p.run() for _ in range(repeats)])
     return out
 
 
@@ -282,41 +283,46 @@ def run(
     t_start = time.perf_counter()
     for kind in kinds:
         for n in sizes:
-            for t in threads:
-                if kind in ("sync", "numpy") and t != 1:
-                    continue
-                if kind == "sync" and n > sync_max:
-                    continue
-                if kind == "rust" and exe is None:
-                    continue
-                if progress:
-                    print(f"  {kind:7s} n={n:<6d} threads={t} ...", file=sys.stderr, flush=True)
+            ts = [t for t in threads if not (kind in ("sync", "numpy") and t != 1)]
+            if not ts or (kind == "sync" and n > sync_max) or (kind == "rust" and exe is None):
+                continue
+            if progress:
+                print(f"  {kind:7s} n={n:<6d} threads={ts} ...", file=sys.stderr, flush=True)
+            prepared: dict[int, _Prepared] = {}
+            for t in ts:
                 if kind == "rust":
-                    r = bench_rust(exe, n, t, target_s, repeats)
+                    pr = prepare_rust(exe, n, t, target_s)
                 elif kind == "vector":
-                    r = bench_vector(n, t, target_s, repeats)
+                    pr = prepare_vector(n, t, target_s)
                 elif kind == "sb3":
-                    r = bench_sb3(n, t, target_s, repeats)
+                    pr = prepare_sb3(n, t, target_s)
                 elif kind == "sync":
-                    r = bench_sync(n, target_s, repeats)
+                    pr = prepare_sync(n, target_s)
                 else:
-                    r = bench_numpy(n, target_s, repeats)
-                    if r is None:
-                        continue
-                rates = [n / s for s in r["seconds_per_step"]]
+                    pr = prepare_numpy(n, target_s)
+                if pr is not None:
+                    prepared[t] = pr
+            # The thread counts' runs alternate, so that a neighbour's load hits them alike.
+            secs: dict[int, list[float]] = {t: [] for t in prepared}
+            for _ in range(repeats):
+                for t, pr in prepared.items():
+                    secs[t].append(pr.run())
+            for t, pr in prepared.items():
+                pr.close()
+                rates = [n / x for x in secs[t]]
                 rate = _median(rates)
                 rows.append(
                     {
                         "kind": kind,
                         "num_envs": n,
                         "threads": t,
-                        "steps_per_run": r["steps"],
+                        "steps_per_run": pr.steps,
                         "runs": len(rates),
                         "env_steps_per_s": rate,
                         "env_steps_per_s_runs": rates,
                         "sim_s_per_wall_s": rate * control_period,
                         "us_per_step_call": 1e6 * n / rate,
-                        **({"simd": r["simd"]} if "simd" in r else {}),
+                        **pr.extra,
                     }
                 )
     overhead = call_overhead(target_s, repeats) if "vector" in kinds else {}
