@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import inspect
 import json
 import math
 import os
@@ -51,6 +52,15 @@ def load_params(params: Any) -> dict:
         f"params must be a dict (partial or whole parameter tree) or a path to a JSON file, "
         f"got {type(params).__name__}"
     )
+
+
+def argument_names(init: Any) -> list[str]:
+    """The named arguments of an env's ``__init__``: what it accepts besides ``**unknown``."""
+    return [
+        name
+        for name, p in inspect.signature(init).parameters.items()
+        if name != "self" and p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)
+    ]
 
 
 def check_unknown(env_name: str, unknown: Mapping[str, Any], allowed: list[str]) -> None:

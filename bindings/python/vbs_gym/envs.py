@@ -87,6 +87,12 @@ def _check_seed(where: str, seed: Any, high: int = 2**64) -> int | None:
 
 class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata = {"render_modes": list(_config.RENDER_MODES), "render_fps": _common.RENDER_FPS}
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        # The keywords an env accepts are those its constructor names.
+        cls._KWARGS = _config.argument_names(cls.__init__)
+
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
 
@@ -278,16 +284,6 @@ class VBSHoverEnv(_VBSEnv):
 
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
-    _KWARGS = [
-        "params",
-        "target_depth",
-        "sensor_noise",
-        "obs_mode",
-        "reward_weights",
-        "render_mode",
-        "max_episode_steps",
-        "on_non_finite",
-    ]
 
     def __init__(
         self,
@@ -375,17 +371,6 @@ class VBSBuoyEnv(_VBSEnv):
 
     _vehicle = "buoy"
     _env_name = "VBSBuoy-v0"
-    _KWARGS = [
-        "params",
-        "target_depth",
-        "sensor_noise",
-        "obs_mode",
-        "reward_weights",
-        "render_mode",
-        "max_episode_steps",
-        "on_non_finite",
-        "sea",
-    ]
 
     def __init__(
         self,

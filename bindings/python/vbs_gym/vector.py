@@ -61,6 +61,12 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         "render_fps": _common.RENDER_FPS,
         "autoreset_mode": AutoresetMode.NEXT_STEP,
     }
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        # The keywords an env accepts are those its constructor names.
+        cls._KWARGS = _config.argument_names(cls.__init__)
+
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
 
@@ -315,19 +321,6 @@ class VBSHoverVectorEnv(_VBSVectorEnv):
     )
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
-    _KWARGS = [
-        "num_envs",
-        "params",
-        "target_depth",
-        "sensor_noise",
-        "obs_mode",
-        "reward_weights",
-        "render_mode",
-        "max_episode_steps",
-        "on_non_finite",
-        "autoreset_mode",
-        "threads",
-    ]
 
     def __init__(
         self,
@@ -377,7 +370,6 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
     )
     _vehicle = "buoy"
     _env_name = "VBSBuoy-v0"
-    _KWARGS = VBSHoverVectorEnv._KWARGS + ["sea"]
 
     def __init__(
         self,
