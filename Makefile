@@ -1,13 +1,14 @@
 # vbs-gym: `make demo` sets up and runs the main job; `make test` sets up and runs every test.
 #
-# `make test` creates .venv (with $(PYTHON)) if it is missing, installs the package with its
-# test extras (versions pinned in pyproject.toml), builds the extension with maturin, then runs
-# the lint, the Rust tests, a bounded fuzz run (30 s per target) and pytest. pytest needs no
+# `make test` creates .venv (with $(PYTHON)) if it is missing, installs the test extras
+# (versions pinned in pyproject.toml) with uv, builds and installs the package with maturin, then
+# runs the lint, the Rust tests, a bounded fuzz run (30 s per target) and pytest. pytest needs no
 # display (SDL's dummy video driver).
 PYTHON ?= python3.11
 VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
+UV := $(VENV)/bin/uv
 STAMP := $(VENV)/.installed
 
 # pyo3 (the bindings crate, built by clippy and cargo test too) needs an interpreter at build time.
@@ -22,10 +23,14 @@ test: develop lint test-rust fuzz-smoke test-python
 $(PY):
 	$(PYTHON) -m venv $(VENV)
 
-# Install (or update) the package and its test extras when pyproject.toml changes.
+# Install (or update) the test extras and the package when pyproject.toml changes. uv fetches
+# and unpacks the wheels (torch and its CUDA libraries are ~3 GB) in parallel: ~20 s here against
+# ~4 min for pip; pip is the fallback. The package itself is built once, by maturin develop.
 $(STAMP): pyproject.toml | $(PY)
-	$(PIP) install --upgrade pip "maturin>=1.9,<2"
-	$(PIP) install -e ".[test]"
+	$(PIP) install -q "uv==0.13.14" "maturin>=1.9,<2"
+	$(UV) pip install -q --python $(PY) -r pyproject.toml --extra test \
+		|| $(PIP) install -q ".[test]"
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --uv
 	touch $@
 
 venv: $(STAMP)
@@ -56,11 +61,10 @@ demo: develop
 	$(VENV)/bin/vbs-gym eval --policy $(DEMO_POLICY) --policy lqr --policy lqg --policy pid \
 		--plots runs/demo --json runs/demo/eval.json
 
-# The benchmark table (vbs-gym bench; about 2 minutes): pure Rust, VectorEnv, SB3, SyncVectorEnv and
-# NumPy at batch 1 to 16384, 1 and 2 threads; JSON in target/bench.json. The criterion benchmark
-# of the core alone: cargo bench -p env-core --bench batch_step.
+# The benchmark table (vbs-gym bench; about 1 minute after the setup): pure Rust, VectorEnv, SB3,
+# SyncVectorEnv and NumPy at batch 1 to 16384, 1 and 2 threads; JSON in target/bench.json. The
+# criterion benchmark of the core alone: cargo bench -p env-core --bench batch_step.
 bench: develop
-	cargo build --release -p env-core --example throughput
 	$(VENV)/bin/vbs-gym bench --json target/bench.json
 
 clean:

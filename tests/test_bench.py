@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 
+import vbs_gym
 from vbs_gym import _core, bench
 from vbs_gym.cli import main
 
@@ -23,10 +24,10 @@ def test_smoke_bench_writes_the_table_and_json(tmp_path, capsys):
     assert result["settings"]["sizes"] == list(bench.SMOKE_SIZES)
     assert result["machine"]["logical_cpus"] >= 1 and result["machine"]["cpu"]
     kinds = {r["kind"] for r in result["rows"]}
-    # The Rust row needs a checkout with cargo, the NumPy row the repository's benchmarks/ folder.
-    assert {"vector", "sb3", "sync"} <= kinds
+    # The NumPy row needs the repository's benchmarks/ folder; the Rust row runs in the extension.
+    assert {"rust", "vector", "sb3", "sync"} <= kinds
     if bench.repo_root() is not None:
-        assert {"rust", "numpy"} <= kinds
+        assert "numpy" in kinds
     for r in result["rows"]:
         assert r["kind"] in bench.KINDS and r["num_envs"] in bench.SMOKE_SIZES and r["threads"] in (1, 2)
         assert r["runs"] == 3 and len(r["env_steps_per_s_runs"]) == 3
@@ -36,6 +37,18 @@ def test_smoke_bench_writes_the_table_and_json(tmp_path, capsys):
             assert r["threads"] == 1
     assert result["call_overhead"]["gym_make_step_us"] > 0
     assert result["call_overhead"]["core_binding_step_us"] > 0
+
+
+def test_rust_throughput_times_the_core_loop_and_refuses_bad_arguments():
+    rates, simd = _core.rust_throughput(16, 3, threads=1, repeats=2)
+    assert len(rates) == 2 and all(r > 0 for r in rates)
+    assert simd in ("Portable", "Avx2", "Avx512")
+    for bad in ({"num_envs": 0}, {"steps": 0}, {"repeats": 0}, {"threads": 0}):
+        kwargs = {"num_envs": 4, "steps": 2, "threads": 1, "repeats": 1, **bad}
+        with pytest.raises(vbs_gym.OptionError):
+            _core.rust_throughput(**kwargs)
+    with pytest.raises(vbs_gym.ParameterError):
+        _core.rust_throughput(4, 2, params_json='{"pump": {"max_flow": -1}}')
 
 
 def _numpy_plant():

@@ -49,6 +49,32 @@ fn linearize<'py>(
     Ok((PyArray2::from_owned_array(py, a), PyArray2::from_owned_array(py, b)))
 }
 
+/// Environment-steps per second of the core's batched stepper with no Python in the loop: one
+/// warm-up step, then `repeats` timed runs of `steps` steps of `num_envs` environments of
+/// `base` (over `params_json`) on `threads` threads, the GIL released. Returns
+/// `(rates, simd)`: one rate per run and the vector extension the kernel used.
+#[pyfunction]
+#[pyo3(signature = (num_envs, steps, threads=1, repeats=1, params_json=None, base="auv"))]
+fn rust_throughput(
+    py: Python<'_>,
+    num_envs: usize,
+    steps: usize,
+    threads: usize,
+    repeats: usize,
+    params_json: Option<&str>,
+    base: &str,
+) -> PyResult<(Vec<f64>, String)> {
+    if num_envs == 0 || steps == 0 || repeats == 0 {
+        return Err(errors::err(
+            errors::Kind::Option,
+            format!("num_envs, steps and repeats must be at least 1, got {num_envs}, {steps}, {repeats}"),
+        ));
+    }
+    let params = params_from(params_json, base)?;
+    let rates = lift(py.detach(|| guard(|| env_core::throughput::measure(params, num_envs, steps, threads, repeats))))?;
+    Ok((rates, format!("{:?}", env_core::batch::simd())))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
@@ -56,6 +82,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_params, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_params, m)?)?;
     m.add_function(wrap_pyfunction!(linearize, m)?)?;
+    m.add_function(wrap_pyfunction!(rust_throughput, m)?)?;
     m.add("AUV_OBS_DIM", env_core::AUV_OBS_DIM)?;
     m.add("BUOY_OBS_DIM", env_core::BUOY_OBS_DIM)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

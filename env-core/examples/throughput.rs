@@ -4,10 +4,11 @@
 //! Prints one line per repeat and the median; with `--json` (anywhere in the arguments) prints
 //! one JSON object instead: `{"num_envs", "threads", "steps", "simd", "rates": [...],
 //! "median": env-steps/s, "control_period": s}`. `VBS_PORTABLE=1` forces the baseline kernel.
+//! The loop itself is [`env_core::throughput::measure`], the one `vbs-gym bench` runs.
 
 use env_core::batch::{force_portable_kernel, simd};
-use env_core::{BatchEnv, Params, StepOutput};
-use std::time::Instant;
+use env_core::throughput::{measure, median};
+use env_core::Params;
 
 fn main() {
     let raw: Vec<String> = std::env::args().skip(1).collect();
@@ -26,35 +27,8 @@ fn main() {
     }
     let params = Params::auv();
     let control_period = params.timing.control_period;
-    let mut env = BatchEnv::new(params, n, 0).expect("valid defaults");
-    env.set_threads(threads).expect("valid thread count");
-    let mut out = StepOutput::new(&env);
-    let actions: Vec<f64> = (0..2 * n).map(|k| ((k * 37) % 200) as f64 / 100.0 - 1.0).collect();
-    env.step(&actions, out.buffers()).unwrap();
-    let mut rates = Vec::with_capacity(repeats);
-    for _ in 0..repeats {
-        let start = Instant::now();
-        for _ in 0..steps {
-            env.step(&actions, out.buffers()).unwrap();
-        }
-        let secs = start.elapsed().as_secs_f64();
-        let rate = (n * steps) as f64 / secs;
-        if !json {
-            println!(
-                "num_envs={n} threads={threads} steps={steps} simd={:?}: {rate:.0} env-steps/s, {:.1} ns per env-step",
-                simd(),
-                1e9 / rate
-            );
-        }
-        rates.push(rate);
-    }
-    let mut sorted = rates.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median = if repeats % 2 == 1 {
-        sorted[repeats / 2]
-    } else {
-        0.5 * (sorted[repeats / 2 - 1] + sorted[repeats / 2])
-    };
+    let rates = measure(params, n, steps, threads, repeats).expect("valid defaults and thread count");
+    let median = median(&rates);
     if json {
         let rates: Vec<String> = rates.iter().map(|r| format!("{r:.1}")).collect();
         println!(
@@ -62,7 +36,16 @@ fn main() {
             simd(),
             rates.join(", ")
         );
-    } else if repeats > 1 {
-        println!("median: {median:.0} env-steps/s, {:.1} ns per env-step", 1e9 / median);
+    } else {
+        for rate in &rates {
+            println!(
+                "num_envs={n} threads={threads} steps={steps} simd={:?}: {rate:.0} env-steps/s, {:.1} ns per env-step",
+                simd(),
+                1e9 / rate
+            );
+        }
+        if repeats > 1 {
+            println!("median: {median:.0} env-steps/s, {:.1} ns per env-step", 1e9 / median);
+        }
     }
 }

@@ -48,6 +48,7 @@ pub mod pump;
 pub mod quadrature;
 pub mod rng;
 pub mod sensors;
+pub mod throughput;
 pub mod trig;
 
 pub use batch::{BatchEnv, Plant, StepBuffers, StepOutput, AUV_OBS_DIM, BUOY_OBS_DIM};

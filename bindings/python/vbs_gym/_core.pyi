@@ -87,3 +87,11 @@ def resolve_params(params_json: str | None = None, base: str = "auv") -> str: ..
 def linearize(
     params_json: str | None = None, target_depth: float = 60.0, base: str = "auv"
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def rust_throughput(
+    num_envs: int,
+    steps: int,
+    threads: int = 1,
+    repeats: int = 1,
+    params_json: str | None = None,
+    base: str = "auv",
+) -> tuple[list[float], str]: ...

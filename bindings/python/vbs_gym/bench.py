@@ -3,8 +3,8 @@
 Rows (each figure the median of several timed runs after a warm-up step; the runs of the thread
 counts of one row alternate):
 
-- ``rust``: the batched stepper without Python (the release ``throughput`` example of env-core,
-  built with cargo if it is missing),
+- ``rust``: the batched stepper without Python (env-core's own timing loop, the one its
+  ``throughput`` example runs, called once per run through ``_core.rust_throughput``),
 - ``vector``: the native ``VectorEnv`` (:class:`vbs_gym.vector.VBSHoverVectorEnv`) from Python,
 - ``sb3``: the SB3 adapter (:class:`vbs_gym.sb3.VBSVecEnv`),
 - ``sync``: Gymnasium's ``SyncVectorEnv`` over ``gym.make("VBSHover-v0")``,
@@ -23,7 +23,6 @@ import json
 import os
 import platform
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -116,25 +115,6 @@ def _median(xs: list[float]) -> float:
 # --- the rows ----------------------------------------------------------------------------------
 
 
-def throughput_binary(build: bool = True) -> Path | None:
-    """The release `throughput` example of env-core, built if missing (None without a repo/cargo)."""
-    root = repo_root()
-    if root is None:
-        return None
-    exe = root / "target" / "release" / "examples" / "throughput"
-    if not exe.is_file() and build:
-        try:
-            subprocess.run(
-                ["cargo", "build", "--release", "-q", "-p", "env-core", "--example", "throughput"],
-                cwd=root,
-                check=True,
-            )
-        except (OSError, subprocess.CalledProcessError) as e:
-            print(f"vbs-gym bench: could not build the throughput example: {e}", file=sys.stderr)
-            return None
-    return exe if exe.is_file() else None
-
-
 class _Prepared:
     """One configuration, ready to time: `run()` times one run and returns seconds per step."""
 
@@ -159,17 +139,14 @@ def _python_run(step: Callable[[], Any], target_s: float, max_steps: int = 100_0
     return _Prepared(run, steps, close)
 
 
-def prepare_rust(exe: Path, n: int, threads: int, target_s: float) -> _Prepared:
-    # A short calibration run picks the step count; each timed run is then one process.
-    def call(steps: int) -> dict[str, Any]:
-        out = subprocess.run(
-            [str(exe), str(n), str(steps), str(threads), "1", "--json"], capture_output=True, text=True, check=True
-        )
-        return json.loads(out.stdout)
+def prepare_rust(n: int, threads: int, target_s: float) -> _Prepared:
+    """The core's own loop (`env_core::throughput::measure`, through `_core.rust_throughput`):
+    every timed step runs in Rust with the GIL released; a short probe picks the step count."""
+    from . import _core
 
-    probe = call(2)
-    steps = int(min(max(target_s * probe["median"] / n, 2), 100_000))
-    return _Prepared(lambda: n / call(steps)["median"], steps, simd=probe["simd"])
+    probe, simd = _core.rust_throughput(n, 2, threads)
+    steps = int(min(max(target_s * probe[0] / n, 2), 100_000))
+    return _Prepared(lambda: n / _core.rust_throughput(n, steps, threads)[0][0], steps, simd=simd)
 
 
 def _actions(n: int):
@@ -272,9 +249,6 @@ def run(
     m = machine()
     rows: list[dict[str, Any]] = []
     notes: list[str] = []
-    exe = throughput_binary() if "rust" in kinds else None
-    if "rust" in kinds and exe is None:
-        notes.append("rust: skipped (no repository checkout with cargo to build env-core's throughput example)")
     if "numpy" in kinds and _numpy_plant() is None:
         notes.append("numpy: skipped (benchmarks/numpy_plant.py is in the repository, not the package)")
     skipped_sync = [n for n in sizes if n > sync_max]
@@ -284,14 +258,14 @@ def run(
     for kind in kinds:
         for n in sizes:
             ts = [t for t in threads if not (kind in ("sync", "numpy") and t != 1)]
-            if not ts or (kind == "sync" and n > sync_max) or (kind == "rust" and exe is None):
+            if not ts or (kind == "sync" and n > sync_max):
                 continue
             if progress:
                 print(f"  {kind:7s} n={n:<6d} threads={ts} ...", file=sys.stderr, flush=True)
             prepared: dict[int, _Prepared] = {}
             for t in ts:
                 if kind == "rust":
-                    pr = prepare_rust(exe, n, t, target_s)
+                    pr = prepare_rust(n, t, target_s)
                 elif kind == "vector":
                     pr = prepare_vector(n, t, target_s)
                 elif kind == "sb3":
