@@ -1007,6 +1007,8 @@ fn step_block<D: Dynamics>(
         }
         rk4_block(k.dynamics, &c, &mut s, &flow, &t, dt, cap, count);
     }
+    let mut normals = [[0.0; LANES]; 8];
+    sensors::reading_normals_block(rngs, run, &p.sensors, &mut normals);
     for l in 0..BLOCK {
         if !run[l] {
             continue;
@@ -1026,7 +1028,7 @@ fn step_block<D: Dynamics>(
             block,
             l,
             &mut lane[l],
-            &mut rngs[l],
+            &std::array::from_fn(|j| normals[j][l]),
             (state, [pumps[0][l], pumps[1][l]], energy[l]),
             (start, [start_pumps[0][l], start_pumps[1][l]]),
             out,
@@ -1046,7 +1048,7 @@ fn finish_and_write<D: Dynamics>(
     block: &mut [f64],
     l: usize,
     ln: &mut Lane,
-    rng: &mut Stream,
+    normals: &[f64; 8],
     end: (State, [PumpState; 2], f64),
     start: (State, [PumpState; 2]),
     out: &mut StepBuffers<'_>,
@@ -1055,7 +1057,7 @@ fn finish_and_write<D: Dynamics>(
     tanks: usize,
 ) {
     let p = k.params;
-    let row = finish_lane(k, ln, rng, end, start);
+    let row = finish_lane(k, ln, normals, end, start);
     ln.store(block, l);
     write_obs(p, k.pump, ln, &row.readings, &mut out.obs[i * dim..(i + 1) * dim]);
     out.reward[i] = row.reward;
@@ -1154,7 +1156,20 @@ fn step_lane<D: Dynamics>(
         }
         rk4_step(k.dynamics, &c, &mut s, &flow, t, dt, cap);
     }
-    finish_and_write(k, block, l, &mut ln, rng, (s, pumps, energy), start, out, i, dim, tanks);
+    let normals = sensors::reading_normals(rng, &p.sensors);
+    finish_and_write(
+        k,
+        block,
+        l,
+        &mut ln,
+        &normals,
+        (s, pumps, energy),
+        start,
+        out,
+        i,
+        dim,
+        tanks,
+    );
 }
 
 /// Results of one lane's step besides its new state.
@@ -1173,7 +1188,7 @@ struct Row {
 fn finish_lane<D: Dynamics>(
     k: &Kernel<'_, D>,
     lane: &mut Lane,
-    rng: &mut Stream,
+    normals: &[f64; 8],
     end: (State, [PumpState; 2], f64),
     start: (State, [PumpState; 2]),
 ) -> Row {
@@ -1210,7 +1225,7 @@ fn finish_lane<D: Dynamics>(
         ballast: [s[M1], s[M2]],
         pump_flow: [pumps[0].flow, pumps[1].flow],
     };
-    let readings = sensors::read(rng, &p.sensors, lane.noise_scale, &biases_of(lane), &truth);
+    let readings = sensors::read_with(normals, &p.sensors, lane.noise_scale, &biases_of(lane), &truth);
     let rw = &p.reward;
     let terms = [
         rw.depth_weight * (s[Z] - lane.target_depth).abs() / rw.depth_scale,

@@ -42,6 +42,7 @@ pub mod error;
 pub mod hull;
 pub mod layout;
 pub mod linearize;
+pub mod log;
 pub mod model;
 pub mod params;
 pub mod pump;

@@ -1,7 +1,7 @@
 //! Per-environment random streams: ChaCha8 (a named, portable generator; its output for a seed is
 //! fixed by its specification, unlike `StdRng`'s), seeded from one integer through SplitMix64.
-//! Normals come from Box-Muller with `libm`, so the same seed gives the same numbers on every
-//! machine.
+//! Normals come from Box-Muller with env-core's own branch-free logarithm and sine (plain IEEE
+//! arithmetic), so the same seed gives the same numbers on every machine.
 
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -40,8 +40,16 @@ pub fn uniform_in(rng: &mut Stream, range: [f64; 2]) -> f64 {
 pub fn normal_pair(rng: &mut Stream) -> (f64, f64) {
     let u1 = uniform(rng);
     let u2 = uniform(rng);
-    let r = libm::sqrt(-2.0 * libm::log(u1));
-    let (s, c) = libm::sincos(2.0 * std::f64::consts::PI * u2);
+    box_muller(u1, u2)
+}
+
+/// The Box-Muller transform of two uniforms in (0, 1]: branch- and call-free (the logarithm and
+/// the sine and cosine are env-core's own), so a loop over lanes vectorises, and the same bits
+/// come out of the scalar and the vector code on every machine.
+#[inline(always)]
+pub fn box_muller(u1: f64, u2: f64) -> (f64, f64) {
+    let r = (-2.0 * crate::log::ln_positive(u1)).sqrt();
+    let (s, c) = crate::trig::sincos_turns(u2);
     (r * c, r * s)
 }
 

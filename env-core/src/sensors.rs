@@ -2,8 +2,9 @@
 //! The draw pattern is fixed (eight normals per reading, eight per episode) whatever the
 //! settings, so switching one sensor's noise off leaves the others' numbers unchanged.
 
+use crate::model::{Lanes, LANES};
 use crate::params::{SensorError, Sensors};
-use crate::rng::{normal_pair, Stream};
+use crate::rng::{box_muller, normal_pair, uniform, Stream};
 
 /// Per-episode sensor errors.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -49,6 +50,42 @@ fn normals8(rng: &mut Stream) -> [f64; 8] {
     out
 }
 
+/// The eight normals of one reading: drawn from `rng` when the sensors are on, zeros (and no
+/// draws) when they are off.
+#[inline]
+pub fn reading_normals(rng: &mut Stream, s: &Sensors) -> [f64; 8] {
+    if s.enabled {
+        normals8(rng)
+    } else {
+        [0.0; 8]
+    }
+}
+
+/// [`reading_normals`] for the lanes of a block where `run` is set (`rngs[l]` is lane l's
+/// stream), the same numbers lane by lane: each lane's uniforms are drawn from its own stream in
+/// the scalar order, then the Box-Muller transforms run as lane loops, which vectorise.
+#[inline(always)]
+pub fn reading_normals_block(rngs: &mut [Stream], run: &[bool; LANES], s: &Sensors, out: &mut [Lanes; 8]) {
+    if !s.enabled {
+        *out = [[0.0; LANES]; 8];
+        return;
+    }
+    // Lanes that do not run transform u = 1 (ln 1 = 0) and are never read.
+    let mut u = [[1.0; LANES]; 8];
+    for (l, rng) in rngs.iter_mut().enumerate().take(LANES) {
+        if run[l] {
+            for row in u.iter_mut() {
+                row[l] = uniform(rng);
+            }
+        }
+    }
+    for k in 0..4 {
+        for l in 0..LANES {
+            (out[2 * k][l], out[2 * k + 1][l]) = box_muller(u[2 * k][l], u[2 * k + 1][l]);
+        }
+    }
+}
+
 /// Draw the per-episode biases (zero when the sensors are off). `scale` multiplies every sigma.
 pub fn draw_biases(rng: &mut Stream, s: &Sensors, scale: f64) -> Biases {
     if !s.enabled {
@@ -77,6 +114,12 @@ fn quantise(x: f64, e: &SensorError) -> f64 {
 /// Sample every sensor once.
 #[inline]
 pub fn read(rng: &mut Stream, s: &Sensors, scale: f64, b: &Biases, t: &Truth) -> Readings {
+    read_with(&reading_normals(rng, s), s, scale, b, t)
+}
+
+/// [`read`] with the reading's normals already drawn ([`reading_normals`]).
+#[inline]
+pub fn read_with(n: &[f64; 8], s: &Sensors, scale: f64, b: &Biases, t: &Truth) -> Readings {
     if !s.enabled {
         return Readings {
             depth: t.depth,
@@ -87,7 +130,6 @@ pub fn read(rng: &mut Stream, s: &Sensors, scale: f64, b: &Biases, t: &Truth) ->
             pump_flow: t.pump_flow,
         };
     }
-    let n = normals8(rng);
     let noisy = |x: f64, bias: f64, e: &SensorError, k: usize| quantise(x + bias + scale * e.noise * n[k], e);
     Readings {
         depth: noisy(t.depth, b.depth, &s.depth, 0),

@@ -55,7 +55,12 @@ pub fn sincos(x: f64) -> (f64, f64) {
     let v = (x * TWO_OVER_PI).clamp(-1e9, 1e9);
     let n = (v + ROUNDER) - ROUNDER;
     let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
-    let (s, c) = (kernel_sin(r), kernel_cos(r));
+    quadrant(kernel_sin(r), kernel_cos(r), n)
+}
+
+/// (sin, cos) of n pi/2 + r from (sin r, cos r) and the integer-valued n.
+#[inline(always)]
+fn quadrant(s: f64, c: f64, n: f64) -> (f64, f64) {
     // Quadrant n mod 4 by selects: 0 (s, c), 1 (c, -s), 2 (-s, -c), 3 (-c, s).
     // n is an integer in [-1e9, 1e9] or NaN; NaN takes quadrant 0, as `n as i32` would. The
     // unchecked conversion (plain cvttsd2si, no saturation) is what lets the lane loop vectorise.
@@ -80,6 +85,18 @@ pub fn sin(x: f64) -> f64 {
     sincos(x).0
 }
 
+/// (sin 2 pi u, cos 2 pi u) for u in [-1e8, 1e8] (Box-Muller's angle, u a uniform). The
+/// reduction is exact in turns (4u and its distance to the nearest integer are exact), so this
+/// is as accurate as the kernels: within an ulp or two of `libm::sincos(2 pi u)`, which rounds
+/// the product 2 pi u first.
+#[inline(always)]
+pub fn sincos_turns(u: f64) -> (f64, f64) {
+    let v = (4.0 * u).clamp(-4e8, 4e8);
+    let n = (v + ROUNDER) - ROUNDER;
+    let r = (v - n) * std::f64::consts::FRAC_PI_2;
+    quadrant(kernel_sin(r), kernel_cos(r), n)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,6 +116,23 @@ mod tests {
             let (ls, lc) = libm::sincos(x);
             assert!((s - ls).abs() < 1e-12 && (c - lc).abs() < 1e-12, "{x}");
         }
+    }
+
+    #[test]
+    fn turns_agree_with_libm_of_two_pi_u() {
+        let mut worst: f64 = 0.0;
+        for k in 0..=400_000 {
+            let u = k as f64 / 400_000.0 + 1.1e-7 * (k % 13) as f64;
+            let (s, c) = sincos_turns(u);
+            let (ls, lc) = libm::sincos(2.0 * std::f64::consts::PI * u);
+            worst = worst.max((s - ls).abs()).max((c - lc).abs());
+        }
+        // libm's argument 2 pi u carries a rounding of up to 4.4e-16 near u = 1.
+        assert!(worst <= 6.0 * f64::EPSILON, "worst difference {worst:e}");
+        // Exact quarter turns give exact values.
+        assert_eq!(sincos_turns(0.25), (1.0, 0.0));
+        assert_eq!(sincos_turns(0.5), (0.0, -1.0));
+        assert_eq!(sincos_turns(1.0), (0.0, 1.0));
     }
 
     #[test]
