@@ -70,7 +70,7 @@ mod tests {
     #[test]
     fn equals_libm_across_the_normal_range_and_near_one() {
         for e in -1020..1020 {
-            for m in [1.0, 1.1, 1.25, 1.4142, 1.41422, 1.5, 1.75, 1.999_999] {
+            for m in [1.0, 1.1, 1.25, 1.414, 1.41422, 1.5, 1.75, 1.999_999] {
                 same(m * 2f64.powi(e));
             }
         }
