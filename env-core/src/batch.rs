@@ -986,13 +986,23 @@ fn step_block<D: Dynamics>(
             // few metres) is second-order accurate in the physics step, like the rest.
             pressure[l] = water.pressure(c.water_density[l], s[Z][l] + 0.5 * dt * s[W][l]);
         }
-        // The valve and slew phases branch, lane by lane; the limits and the power are lane loops.
-        for l in 0..BLOCK {
-            if !run[l] {
-                continue;
+        // The valve and slew phases: a lane loop for the pumps that only slew (most of them, most
+        // of the time), then lane by lane for those whose valve is switching or must switch. The
+        // limits and the power are lane loops.
+        for tank in 0..D::TANKS {
+            let mut slews = [false; BLOCK];
+            for l in 0..count {
+                let st = &mut pumps[tank][l];
+                slews[l] = k.pump.only_slews(st, cmd[tank][l]);
+                let (water, flow) = k.pump.slew(st.flow, cmd[tank][l] * k.pump.max_flow, dt);
+                // 0.0 + water: what `phases` returns (its sum starts at zero), bit for bit.
+                moved[tank][l] = if slews[l] { 0.0 + water } else { 0.0 };
+                st.flow = if slews[l] { flow } else { st.flow };
             }
-            for tank in 0..D::TANKS {
-                moved[tank][l] = k.pump.phases(&mut pumps[tank][l], cmd[tank][l], dt);
+            for l in 0..BLOCK {
+                if run[l] && !slews[l] {
+                    moved[tank][l] = k.pump.phases(&mut pumps[tank][l], cmd[tank][l], dt);
+                }
             }
         }
         for tank in 0..D::TANKS {

@@ -132,18 +132,40 @@ impl Pump {
                 st.flow = next;
                 break;
             }
-            let ramp = (target - st.flow).abs() / self.slew_rate;
-            if ramp <= time {
-                moved += 0.5 * (st.flow + target) * ramp + target * (time - ramp);
-                st.flow = target;
-            } else {
-                let next = st.flow + (target - st.flow).signum() * self.slew_rate * time;
-                moved += 0.5 * (st.flow + next) * time;
-                st.flow = next;
-            }
+            let (water, flow) = self.slew(st.flow, target, time);
+            moved += water;
+            st.flow = flow;
             break;
         }
         moved
+    }
+
+    /// Whether [`Pump::phases`] under this command is a plain slew toward it: no valve switch
+    /// under way and none needed. Then the phases are exactly `0.0 + slew(flow, target, dt).0`
+    /// and `slew(..).1`, which a lane loop computes without branches.
+    #[inline(always)]
+    pub fn only_slews(&self, st: &PumpState, command: f64) -> bool {
+        let target = command * self.max_flow;
+        let want = if target > 0.0 {
+            VALVE_FLOOD
+        } else if target < 0.0 {
+            VALVE_EXPEL
+        } else {
+            VALVE_NONE
+        };
+        !(st.switch_left > 0.0) & !((want != VALVE_NONE) & (want != st.valve))
+    }
+
+    /// Slew from `flow` toward `target` for `time`: (water moved, the flow at the end).
+    #[inline(always)]
+    pub fn slew(&self, flow: f64, target: f64, time: f64) -> (f64, f64) {
+        let ramp = (target - flow).abs() / self.slew_rate;
+        let next = flow + (target - flow).signum() * self.slew_rate * time;
+        if ramp <= time {
+            (0.5 * (flow + target) * ramp + target * (time - ramp), target)
+        } else {
+            (0.5 * (flow + next) * time, next)
+        }
     }
 
     /// The pressure and tank limits of [`Pump::advance`]: from the pump's flow at the end of the
@@ -184,6 +206,39 @@ mod tests {
 
     fn pump() -> Pump {
         Pump::new(&Params::auv().vbs)
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2048))]
+        /// What the block kernel's lane loop relies on: when `only_slews`, the phases are the
+        /// slew, bit for bit; and `only_slews` is false whenever the valve is or must be switching.
+        #[test]
+        fn only_slews_means_the_phases_are_the_slew(
+            flow_kind in 0usize..4, flow_frac in -1.0f64..1.0,
+            valve in proptest::sample::select(vec![VALVE_NONE, VALVE_FLOOD, VALVE_EXPEL]),
+            switching in proptest::bool::ANY, left_frac in 0.0f64..1.0,
+            command_kind in 0usize..4, command_frac in -1.0f64..1.0,
+            dt in proptest::sample::select(vec![0.01, 0.1, 0.125, 0.25, 0.5, 1.0]),
+        ) {
+            let p = pump();
+            let flow = match flow_kind { 0 => 0.0, 1 => p.max_flow, 2 => -p.max_flow, _ => flow_frac * p.max_flow };
+            let command = match command_kind { 0 => 0.0, 1 => 1.0, 2 => -1.0, _ => command_frac };
+            let st = PumpState {
+                flow,
+                valve,
+                switch_left: if switching { left_frac * p.valve_delay + 1e-3 } else { 0.0 },
+                switch_to: -valve,
+            };
+            let want = if command > 0.0 { VALVE_FLOOD } else if command < 0.0 { VALVE_EXPEL } else { VALVE_NONE };
+            proptest::prop_assert_eq!(p.only_slews(&st, command), !switching && (want == VALVE_NONE || want == valve));
+            if p.only_slews(&st, command) {
+                let mut after = st;
+                let moved = p.phases(&mut after, command, dt);
+                let (water, end) = p.slew(st.flow, command * p.max_flow, dt);
+                proptest::prop_assert_eq!(moved.to_bits(), (0.0 + water).to_bits());
+                proptest::prop_assert_eq!(after, PumpState { flow: end, ..st });
+            }
+        }
     }
 
     #[test]
