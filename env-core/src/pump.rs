@@ -153,7 +153,8 @@ impl Pump {
         } else {
             VALVE_NONE
         };
-        !(st.switch_left > 0.0) & !((want != VALVE_NONE) & (want != st.valve))
+        // (A NaN switch time, never reached, fails the first test and takes the full phases.)
+        (st.switch_left <= 0.0) & !((want != VALVE_NONE) & (want != st.valve))
     }
 
     /// Slew from `flow` toward `target` for `time`: (water moved, the flow at the end).
