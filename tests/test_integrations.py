@@ -68,6 +68,28 @@ def test_vbs_vec_env_protocol():
     venv.close()
 
 
+def test_sb3_infos_equal_the_single_env_info_rows():
+    """The adapter's column-wise infos hold what the single env's info has, value and type."""
+    from vbs_gym import _common, _core
+
+    core = _core.BatchEnv(num_envs=37)
+    core.reset()
+    info = core.step(np.linspace(-1, 1, 74, dtype=np.float32).reshape(37, 2))[4]
+    rows = _common.info_rows(info)
+    assert len(rows) == 37
+    for i, row in enumerate(rows):
+        ref = _common.info_row(info, i)
+        assert list(row) == list(ref)
+        for k, v in ref.items():
+            assert type(row[k]) is type(v), k
+            assert np.array_equal(row[k], v), k
+            if isinstance(v, np.ndarray):
+                assert row[k].dtype == v.dtype and row[k].shape == v.shape
+    # The rows do not share memory with the core's output arrays.
+    rows[0]["ballast"][0] = 99.0
+    assert info["ballast"][0, 0] != 99.0
+
+
 def test_vbs_vec_env_with_vecnormalize_and_vecmonitor():
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 

@@ -5,7 +5,7 @@
 use crate::auv::Auv;
 use crate::buoy::Buoy;
 use crate::error::{Error, Result};
-use crate::layout::{blocks_for, Lane, BLOCK, BLOCK_LEN};
+use crate::layout::{blocks_for, Field, Lane, BLOCK, BLOCK_LEN};
 use crate::model::{rk4_block, rk4_step, BlockConditions, Conditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
 use crate::params::{ObservationMode, Params, Vehicle};
 use crate::pump::{Pump, PumpState};
@@ -392,8 +392,9 @@ impl BatchEnv {
                 got: out.len().to_string(),
             });
         }
+        let fault = Field::fault as usize * BLOCK;
         for (i, slot) in out.iter_mut().enumerate() {
-            *slot = self.lane(i).fault != 0.0;
+            *slot = self.data[(i / BLOCK) * BLOCK_LEN + fault + i % BLOCK] != 0.0;
         }
         Ok(())
     }

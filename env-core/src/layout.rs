@@ -17,6 +17,14 @@ macro_rules! lane_fields {
         /// Number of f64 fields per environment.
         pub const FIELDS: usize = [$(stringify!($name)),*].len();
 
+        /// Each field's index within a block (its values are at `index * BLOCK + lane`), for
+        /// reading one field of every environment without loading whole lanes.
+        #[allow(non_camel_case_types)]
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Field {
+            $($name,)*
+        }
+
         impl Lane {
             #[inline]
             pub fn load(block: &[f64], lane: usize) -> Lane {

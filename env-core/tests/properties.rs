@@ -176,6 +176,7 @@ fn an_unstable_parameter_set_is_caught_not_returned_as_nan() {
     p.timing.physics_step = 10.0;
     p.timing.control_period = 10.0;
     p.episode.max_time = 1e5;
+    let mut wide = BatchEnv::new(p.clone(), 20, 0).unwrap();
     let mut env = BatchEnv::new(p, 2, 0).unwrap();
     let mut out = StepOutput::new(&env);
     let mut faulted = false;
@@ -196,4 +197,18 @@ fn an_unstable_parameter_set_is_caught_not_returned_as_nan() {
         env.state(0).unwrap()
     );
     assert!(!env.fault(1).unwrap(), "the quiet environment is unaffected");
+    // faults() reads the same flags as fault(i), across blocks: only environment 17 is driven.
+    let mut wide_out = StepOutput::new(&wide);
+    let mut actions = vec![0.0; 40];
+    actions[34] = 1.0;
+    actions[35] = 1.0;
+    for _ in 0..50 {
+        wide.step(&actions, wide_out.buffers()).unwrap();
+    }
+    let mut flags = vec![false; 20];
+    wide.faults(&mut flags).unwrap();
+    let one_by_one: Vec<bool> = (0..20).map(|i| wide.fault(i).unwrap()).collect();
+    assert_eq!(flags, one_by_one);
+    assert_eq!(flags.iter().filter(|&&f| f).count(), 1, "{flags:?}");
+    assert!(flags[17], "{flags:?}");
 }

@@ -48,6 +48,14 @@ def info_row(info: dict[str, np.ndarray], i: int) -> dict[str, Any]:
     return out
 
 
+def info_rows(info: dict[str, np.ndarray]) -> list[dict[str, Any]]:
+    """Every environment's info (``[info_row(info, i) for i in range(n)]``, the same values and
+    types), built column by column: SB3 wants one dict per environment per step, and this is
+    several times quicker than indexing the arrays environment by environment."""
+    columns = [list(info[k].copy()) if k in PER_TANK else info[k].tolist() for k in INFO_KEYS]
+    return [dict(zip(INFO_KEYS, row)) for row in zip(*columns)]
+
+
 def make_renderer(config: EnvConfig):
     try:
         from .render import Renderer

@@ -61,7 +61,7 @@ class VBSVecEnv(VecEnv):
     def reset(self) -> np.ndarray:
         seeds = self._seeds if any(s is not None for s in self._seeds) else None
         obs, info = self.venv.reset(seed=seeds)
-        self.reset_infos = [_common.info_row(info, i) for i in range(self.num_envs)]
+        self.reset_infos = _common.info_rows(info)
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -74,9 +74,9 @@ class VBSVecEnv(VecEnv):
         self._actions = None
         obs, reward, terminated, truncated, info = self.venv.step(actions)
         dones = terminated | truncated
-        infos: list[dict[str, Any]] = [_common.info_row(info, i) for i in range(self.num_envs)]
-        for i in range(self.num_envs):
-            infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+        infos = _common.info_rows(info)
+        for row, time_limit in zip(infos, (truncated & ~terminated).tolist()):
+            row["TimeLimit.truncated"] = time_limit
         if "non_finite" in info:
             for i in np.flatnonzero(info["non_finite"]):
                 infos[i]["non_finite"] = True
