@@ -6,7 +6,9 @@ use crate::auv::Auv;
 use crate::buoy::Buoy;
 use crate::error::{Error, Result};
 use crate::layout::{blocks_for, Field, Lane, BLOCK, BLOCK_LEN};
-use crate::model::{rk4_block, rk4_step, BlockConditions, Conditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
+use crate::model::{
+    rk4_block_from, rk4_step_from, BlockConditions, Conditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z,
+};
 use crate::params::{ObservationMode, Params, Vehicle};
 use crate::pump::{Pump, PumpState};
 use crate::rng::{self, Stream};
@@ -983,9 +985,16 @@ fn step_block<D: Dynamics>(
             } else {
                 0.0
             };
-            // The pump sees the pressure at mid-step, so its pressure limit (which varies over a
-            // few metres) is second-order accurate in the physics step, like the rest.
-            pressure[l] = water.pressure(c.water_density[l], s[Z][l] + 0.5 * dt * s[W][l]);
+        }
+        // The first RK4 stage comes before the pumps (its flow rows are filled in below): the
+        // pump sees the pressure at mid-step, z + dt/2 zdot with the whole depth rate (pitch
+        // included), so its pressure limit is second-order accurate in the physics step.
+        let mut k1 = [[0.0; LANES]; 6];
+        k.dynamics.derivatives_block(&c, &s, &flow, &t, &mut k1, count);
+        let mut pressure_end = [0.0; LANES];
+        for l in 0..count {
+            pressure[l] = water.pressure(c.water_density[l], s[Z][l] + 0.5 * dt * k1[Z][l]);
+            pressure_end[l] = water.pressure(c.water_density[l], s[Z][l] + dt * k1[Z][l]);
         }
         // The valve and slew phases: a lane loop for the pumps that only slew (most of them, most
         // of the time), then lane by lane for those whose valve is switching or must switch. The
@@ -1008,15 +1017,21 @@ fn step_block<D: Dynamics>(
         }
         for tank in 0..D::TANKS {
             for l in 0..count {
-                let (end_flow, mean) =
-                    k.pump
-                        .limit(pumps[tank][l].flow, moved[tank][l], s[M1 + tank][l], pressure[l], dt);
+                let (end_flow, mean) = k.pump.limit(
+                    pumps[tank][l].flow,
+                    moved[tank][l],
+                    s[M1 + tank][l],
+                    pressure[l],
+                    pressure_end[l],
+                    dt,
+                );
                 pumps[tank][l].flow = end_flow;
                 flow[tank][l] = mean;
+                k1[M1 + tank][l] = mean;
                 energy[l] += k.pump.power(mean, pressure[l], c.water_density[l]) * dt;
             }
         }
-        rk4_block(k.dynamics, &c, &mut s, &flow, &t, dt, cap, count);
+        rk4_block_from(k.dynamics, &c, &mut s, &k1, &flow, &t, dt, cap, count);
     }
     let mut normals = [[0.0; LANES]; 8];
     sensors::reading_normals_block(rngs, run, &p.sensors, &mut normals);
@@ -1159,13 +1174,19 @@ fn step_lane<D: Dynamics>(
         } else {
             0.0
         };
-        let pressure = water.pressure(ln.water_density, s[Z] + 0.5 * dt * s[W]);
         let mut flow = [0.0; 2];
+        // As in the block: the first stage, then the pumps at the mid-step pressure.
+        let mut k1 = k.dynamics.derivatives(&c, &s, &flow, t);
+        let pressure = water.pressure(ln.water_density, s[Z] + 0.5 * dt * k1[Z]);
+        let pressure_end = water.pressure(ln.water_density, s[Z] + dt * k1[Z]);
         for tank in 0..D::TANKS {
-            flow[tank] = k.pump.advance(&mut pumps[tank], cmd[tank], s[M1 + tank], pressure, dt);
+            flow[tank] = k
+                .pump
+                .advance(&mut pumps[tank], cmd[tank], s[M1 + tank], pressure, pressure_end, dt);
+            k1[M1 + tank] = flow[tank];
             energy += k.pump.power(flow[tank], pressure, ln.water_density) * dt;
         }
-        rk4_step(k.dynamics, &c, &mut s, &flow, t, dt, cap);
+        rk4_step_from(k.dynamics, &c, &mut s, &k1, &flow, t, dt, cap);
     }
     let normals = sensors::reading_normals(rng, &p.sensors);
     finish_and_write(

@@ -184,15 +184,34 @@ pub fn rk4_block<D: Dynamics>(
     cap: f64,
     count: usize,
 ) {
+    let mut k1 = [[0.0; LANES]; 6];
+    d.derivatives_block(c, s, flow, t, &mut k1, count);
+    rk4_block_from(d, c, s, &k1, flow, t, dt, cap, count);
+}
+
+/// [`rk4_block`] given the first stage `k1` (the derivatives at the start of the step, with
+/// the flows in its ballast rows): the stepper evaluates it before the pumps, whose pressure
+/// limit needs the depth rate.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn rk4_block_from<D: Dynamics>(
+    d: &D,
+    c: &BlockConditions,
+    s: &mut [Lanes; 6],
+    k1: &[Lanes; 6],
+    flow: &[Lanes; 2],
+    t: &Lanes,
+    dt: f64,
+    cap: f64,
+    count: usize,
+) {
     // Bounding the lane count lets the compiler drop the bounds checks, so the loops vectorise.
     let count = count.min(LANES);
-    let mut k1 = [[0.0; LANES]; 6];
-    let mut k2 = k1;
-    let mut k3 = k1;
-    let mut k4 = k1;
-    let mut tmp = k1;
+    let mut k2 = [[0.0; LANES]; 6];
+    let mut k3 = k2;
+    let mut k4 = k2;
+    let mut tmp = k2;
     let mut tt = [0.0; LANES];
-    d.derivatives_block(c, s, flow, t, &mut k1, count);
     for l in 0..count {
         tt[l] = t[l] + 0.5 * dt;
     }
@@ -236,7 +255,23 @@ pub fn rk4_block<D: Dynamics>(
 #[inline]
 pub fn rk4_step<D: Dynamics>(d: &D, c: &Conditions, s: &mut State, flow: &[f64; 2], t: f64, dt: f64, cap: f64) {
     let k1 = d.derivatives(c, s, flow, t);
-    let s2 = axpy(s, 0.5 * dt, &k1);
+    rk4_step_from(d, c, s, &k1, flow, t, dt, cap);
+}
+
+/// [`rk4_step`] given its first stage `k1` (as [`rk4_block_from`]).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn rk4_step_from<D: Dynamics>(
+    d: &D,
+    c: &Conditions,
+    s: &mut State,
+    k1: &State,
+    flow: &[f64; 2],
+    t: f64,
+    dt: f64,
+    cap: f64,
+) {
+    let s2 = axpy(s, 0.5 * dt, k1);
     let k2 = d.derivatives(c, &s2, flow, t + 0.5 * dt);
     let s3 = axpy(s, 0.5 * dt, &k2);
     let k3 = d.derivatives(c, &s3, flow, t + 0.5 * dt);

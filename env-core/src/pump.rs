@@ -63,14 +63,23 @@ impl Pump {
     }
 
     /// Advance the pump by dt under command c in [-1, 1] (already clipped and finite), with
-    /// the tank at `ballast` (kg from neutral) and the gauge pressure `pressure` (Pa).
-    /// Returns the mean flow over the step (kg/s), the exact integral of the piecewise-linear
-    /// flow profile divided by dt, so the ballast at the end of each physics step does not
-    /// depend on the step length. The tank stays in [-cap, cap].
+    /// the tank at `ballast` (kg from neutral), the gauge pressure `pressure` (Pa) at mid-step
+    /// and `pressure_end` at the end of the step. Returns the mean flow over the step (kg/s),
+    /// the exact integral of the piecewise-linear flow profile divided by dt, so the ballast at
+    /// the end of each physics step does not depend on the step length. The tank stays in
+    /// [-cap, cap].
     #[inline]
-    pub fn advance(&self, st: &mut PumpState, command: f64, ballast: f64, pressure: f64, dt: f64) -> f64 {
+    pub fn advance(
+        &self,
+        st: &mut PumpState,
+        command: f64,
+        ballast: f64,
+        pressure: f64,
+        pressure_end: f64,
+        dt: f64,
+    ) -> f64 {
         let moved = self.phases(st, command, dt);
-        let (flow, mean) = self.limit(st.flow, moved, ballast, pressure, dt);
+        let (flow, mean) = self.limit(st.flow, moved, ballast, pressure, pressure_end, dt);
         st.flow = flow;
         mean
     }
@@ -172,12 +181,18 @@ impl Pump {
     /// The pressure and tank limits of [`Pump::advance`]: from the pump's flow at the end of the
     /// phases and the water they moved, (the new end flow, the mean flow over the step).
     /// Branch-free, so that a loop over the lanes of a block vectorises.
+    ///
+    /// The mean is capped by the head at mid-step (`pressure`), the end flow by the head at the
+    /// end of the step (`pressure_end`): the flow the pump keeps is the one it delivers at that
+    /// depth, which the next step slews from. (Capping it with the mid-step head left it half a
+    /// step behind, which shifted every later valve reversal and made the depth error first
+    /// order in the physics step; see BENCHMARKS.md.)
     #[inline(always)]
-    pub fn limit(&self, flow: f64, moved: f64, ballast: f64, pressure: f64, dt: f64) -> (f64, f64) {
+    pub fn limit(&self, flow: f64, moved: f64, ballast: f64, pressure: f64, pressure_end: f64, dt: f64) -> (f64, f64) {
         let mut mean = moved / dt;
         // A positive-displacement pump stalls against the head: cap the expelling flow.
         let expel_limit = -self.max_flow * self.expel_fraction(pressure);
-        let flow = flow.max(expel_limit);
+        let flow = flow.max(-self.max_flow * self.expel_fraction(pressure_end));
         mean = mean.max(expel_limit);
         // Flow stops at full and at empty.
         let hi = ((self.capacity - ballast) / dt).max(0.0);
@@ -249,7 +264,7 @@ mod tests {
         let dt = 0.1;
         let mut flows = vec![];
         for _ in 0..10 {
-            flows.push(p.advance(&mut st, 1.0, 0.0, 0.0, dt));
+            flows.push(p.advance(&mut st, 1.0, 0.0, 0.0, 0.0, dt));
         }
         // 0.5 s of valve switching: five steps with no flow.
         assert!(flows[..5].iter().all(|&f| f == 0.0), "{flows:?}");
@@ -271,7 +286,7 @@ mod tests {
             switch_to: 0.0,
         };
         let dt = 0.1;
-        let flows: Vec<f64> = (0..15).map(|_| p.advance(&mut st, -1.0, 0.0, 0.0, dt)).collect();
+        let flows: Vec<f64> = (0..15).map(|_| p.advance(&mut st, -1.0, 0.0, 0.0, 0.0, dt)).collect();
         // 0.5 s down to zero (reaching it at the fifth step), 0.5 s valve, then up the other way.
         let expect_down = [0.9, 0.7, 0.5, 0.3, 0.1];
         for k in 0..5 {
@@ -298,7 +313,7 @@ mod tests {
             switch_left: 0.0,
             switch_to: 0.0,
         };
-        let f = p.advance(&mut st, -1.0, 0.0, rho_g * 66.0, 0.1);
+        let f = p.advance(&mut st, -1.0, 0.0, rho_g * 66.0, rho_g * 66.0, 0.1);
         assert_eq!(f, 0.0);
     }
 
@@ -311,10 +326,10 @@ mod tests {
             switch_left: 0.0,
             switch_to: 0.0,
         };
-        let f = p.advance(&mut st, 1.0, p.capacity - 0.001, 0.0, 0.1);
+        let f = p.advance(&mut st, 1.0, p.capacity - 0.001, 0.0, 0.0, 0.1);
         assert!((f - 0.01).abs() < 1e-12);
         assert_eq!(st.flow, 0.0, "a full tank stops the pump");
-        let f = p.advance(&mut st, 1.0, p.capacity, 0.0, 0.1);
+        let f = p.advance(&mut st, 1.0, p.capacity, 0.0, 0.0, 0.1);
         assert_eq!(f, 0.0);
     }
 

@@ -70,3 +70,22 @@ fn the_default_step_stays_within_a_millimetre_of_a_ten_times_finer_one() {
     assert!(coarse[599] > 5.0, "the dive must go somewhere: {}", coarse[599]);
     assert!(worst < 1e-3, "max depth difference {worst} m");
 }
+
+#[test]
+fn the_dive_error_falls_at_second_order_across_the_pump_head_limit() {
+    // The dive crosses the pump's pressure knee (58-65 m) while expelling and reverses valves
+    // there: the pump's state must follow the head limit to the step's end, or the error turns
+    // first order (it fell only 2.2x per halving before that fix, 6.5e-4 m at 0.1 s).
+    let fine = dive(0.005);
+    let error = |dt: f64| {
+        dive(dt)
+            .iter()
+            .zip(&fine)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let (coarse, half) = (error(0.1), error(0.05));
+    eprintln!("max depth error against 0.005 s: {coarse:e} m at 0.1 s, {half:e} m at 0.05 s");
+    assert!(coarse < 2e-4, "{coarse}");
+    assert!(coarse / half > 3.0, "error ratio per halving {}", coarse / half);
+}

@@ -39,7 +39,7 @@ proptest! {
         let mut time = 0.0;
         for (c, hold) in commands {
             for _ in 0..hold {
-                let mean = pump.advance(&mut st, c, ballast, pressure, dt);
+                let mean = pump.advance(&mut st, c, ballast, pressure, pressure, dt);
                 ballast += mean * dt;
                 time += dt;
                 // Tank limits.
@@ -110,7 +110,7 @@ fn pump_energy_of_a_scripted_sequence_matches_a_hand_calculation() {
     // 3 s flooding at full command, then 3 s expelling at full command.
     for k in 0..60 {
         let c = if k < 30 { 1.0 } else { -1.0 };
-        let mean = pump.advance(&mut st, c, ballast, pressure, dt);
+        let mean = pump.advance(&mut st, c, ballast, pressure, pressure, dt);
         ballast += mean * dt;
         energy += pump.power(mean, pressure, rho) * dt;
     }
