@@ -25,7 +25,7 @@ fn sines(k: usize) -> [f64; 2] {
 }
 
 fn bang_bang(k: usize) -> [f64; 2] {
-    if (k / 7) % 2 == 0 {
+    if (k / 7).is_multiple_of(2) {
         [1.0, 1.0]
     } else {
         [-1.0, -0.3]
