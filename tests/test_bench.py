@@ -39,6 +39,21 @@ def test_smoke_bench_writes_the_table_and_json(tmp_path, capsys):
     assert result["call_overhead"]["core_binding_step_us"] > 0
 
 
+def test_ratios_pair_the_runs_that_ran_back_to_back():
+    def row(kind, t, runs):
+        return {"kind": kind, "num_envs": 4096, "threads": t, "env_steps_per_s_runs": runs,
+                "env_steps_per_s": float(np.median(runs))}
+
+    # A neighbour's load halves both sides of the second turn: the paired ratio stays 20.
+    rows = [row("vector", 1, [100.0, 50.0, 100.0]), row("numpy", 1, [5.0, 2.5, 5.0]),
+            row("vector", 2, [180.0, 90.0, 170.0])]
+    r = bench.ratios(rows)
+    assert r["vector/numpy n=4096"] == pytest.approx(20.0)
+    assert r["vector 2 threads/numpy n=4096"] == pytest.approx(36.0)
+    assert r["vector 2 threads/1 thread n=4096"] == pytest.approx(1.8)
+    assert "vector/sync n=4096" not in r and "vector/rust n=4096 threads=1" not in r
+
+
 def test_rust_throughput_times_the_core_loop_and_refuses_bad_arguments():
     rates, simd = _core.rust_throughput(16, 3, threads=1, repeats=2)
     assert len(rates) == 2 and all(r > 0 for r in rates)

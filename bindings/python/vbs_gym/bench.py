@@ -1,7 +1,8 @@
 """``vbs-gym bench``: environment-steps per second of every way to step the plant.
 
-Rows (each figure the median of several timed runs after a warm-up step; the runs of the thread
-counts of one row alternate):
+Rows (each figure the median of several timed runs after a warm-up step; at each batch size the
+runs of every stepper and thread count take turns, so that the ratios compare like with like on
+a shared machine):
 
 - ``rust``: the batched stepper without Python (env-core's own timing loop, the one its
   ``throughput`` example runs, called once per run through ``_core.rust_throughput``),
@@ -255,50 +256,51 @@ def run(
     if "sync" in kinds and skipped_sync:
         notes.append(f"sync: batch sizes {skipped_sync} skipped (over --sync-max {sync_max}: too slow to finish in time)")
     t_start = time.perf_counter()
-    for kind in kinds:
-        for n in sizes:
-            ts = [t for t in threads if not (kind in ("sync", "numpy") and t != 1)]
-            if not ts or (kind == "sync" and n > sync_max):
+    preparers: dict[str, Callable[[int, int], _Prepared | None]] = {
+        "rust": lambda n, t: prepare_rust(n, t, target_s),
+        "vector": lambda n, t: prepare_vector(n, t, target_s),
+        "sb3": lambda n, t: prepare_sb3(n, t, target_s),
+        "sync": lambda n, t: prepare_sync(n, target_s),
+        "numpy": lambda n, t: prepare_numpy(n, target_s),
+    }
+    for n in sizes:
+        if progress:
+            print(f"  n={n:<6d} {', '.join(kinds)} ...", file=sys.stderr, flush=True)
+        prepared: dict[tuple[str, int], _Prepared] = {}
+        for kind in kinds:
+            if kind == "sync" and n > sync_max:
                 continue
-            if progress:
-                print(f"  {kind:7s} n={n:<6d} threads={ts} ...", file=sys.stderr, flush=True)
-            prepared: dict[int, _Prepared] = {}
-            for t in ts:
-                if kind == "rust":
-                    pr = prepare_rust(n, t, target_s)
-                elif kind == "vector":
-                    pr = prepare_vector(n, t, target_s)
-                elif kind == "sb3":
-                    pr = prepare_sb3(n, t, target_s)
-                elif kind == "sync":
-                    pr = prepare_sync(n, target_s)
-                else:
-                    pr = prepare_numpy(n, target_s)
+            for t in threads:
+                if kind in ("sync", "numpy") and t != 1:
+                    continue
+                pr = preparers[kind](n, t)
                 if pr is not None:
-                    prepared[t] = pr
-            # The thread counts' runs alternate, so that a neighbour's load hits them alike.
-            secs: dict[int, list[float]] = {t: [] for t in prepared}
-            for _ in range(repeats):
-                for t, pr in prepared.items():
-                    secs[t].append(pr.run())
-            for t, pr in prepared.items():
-                pr.close()
-                rates = [n / x for x in secs[t]]
-                rate = _median(rates)
-                rows.append(
-                    {
-                        "kind": kind,
-                        "num_envs": n,
-                        "threads": t,
-                        "steps_per_run": pr.steps,
-                        "runs": len(rates),
-                        "env_steps_per_s": rate,
-                        "env_steps_per_s_runs": rates,
-                        "sim_s_per_wall_s": rate * control_period,
-                        "us_per_step_call": 1e6 * n / rate,
-                        **pr.extra,
-                    }
-                )
+                    prepared[(kind, t)] = pr
+        # Every stepper and thread count of a batch size runs in turn, repeat after repeat, so a
+        # neighbour's load hits both sides of a ratio alike (the machine is shared).
+        secs: dict[tuple[str, int], list[float]] = {key: [] for key in prepared}
+        for _ in range(repeats):
+            for key, pr in prepared.items():
+                secs[key].append(pr.run())
+        for (kind, t), pr in prepared.items():
+            pr.close()
+            rates = [n / x for x in secs[(kind, t)]]
+            rate = _median(rates)
+            rows.append(
+                {
+                    "kind": kind,
+                    "num_envs": n,
+                    "threads": t,
+                    "steps_per_run": pr.steps,
+                    "runs": len(rates),
+                    "env_steps_per_s": rate,
+                    "env_steps_per_s_runs": rates,
+                    "sim_s_per_wall_s": rate * control_period,
+                    "us_per_step_call": 1e6 * n / rate,
+                    **pr.extra,
+                }
+            )
+    rows.sort(key=lambda r: (KINDS.index(r["kind"]), r["num_envs"], r["threads"]))
     overhead = call_overhead(target_s, repeats) if "vector" in kinds else {}
     result = {
         "machine": m,
@@ -329,24 +331,41 @@ def _rate(rows, kind, n, t=1):
     return None
 
 
+def _runs(rows, kind, n, t=1):
+    for r in rows:
+        if r["kind"] == kind and r["num_envs"] == n and r["threads"] == t:
+            return r["env_steps_per_s_runs"]
+    return None
+
+
+def _ratio(a: list[float] | None, b: list[float] | None) -> float | None:
+    """The median over the repeats of a's run over b's run of the same turn (they ran back to
+    back, so they saw the same load)."""
+    if not a or not b:
+        return None
+    return _median([x / y for x, y in zip(a, b)])
+
+
 def ratios(rows: list[dict[str, Any]]) -> dict[str, float]:
-    """The issue's target ratios, where both sides were measured."""
+    """The issue's target ratios, where both sides were measured (medians of paired runs)."""
     out: dict[str, float] = {}
     sizes = sorted({r["num_envs"] for r in rows})
     for n in sizes:
-        for t in (1, 2):
-            v, rs = _rate(rows, "vector", n, t), _rate(rows, "rust", n, t)
-            if v and rs and n >= 1024:
-                out[f"vector/rust n={n} threads={t}"] = v / rs
-        for kind in ("rust", "vector"):
-            one, two = _rate(rows, kind, n, 1), _rate(rows, kind, n, 2)
-            if one and two and n >= 4096:
-                out[f"{kind} 2 threads/1 thread n={n}"] = two / one
-        v = _rate(rows, "vector", n, 1)
-        for other in ("sync", "numpy"):
-            o = _rate(rows, other, n, 1)
-            if v and o and n >= 256:
-                out[f"vector/{other} n={n}"] = v / o
+        candidates = {}
+        if n >= 1024:
+            for t in (1, 2):
+                candidates[f"vector/rust n={n} threads={t}"] = (("vector", t), ("rust", t))
+        if n >= 4096:
+            for kind in ("rust", "vector"):
+                candidates[f"{kind} 2 threads/1 thread n={n}"] = ((kind, 2), (kind, 1))
+        if n >= 256:
+            for other in ("sync", "numpy"):
+                candidates[f"vector/{other} n={n}"] = (("vector", 1), (other, 1))
+                candidates[f"vector 2 threads/{other} n={n}"] = (("vector", 2), (other, 1))
+        for name, ((k1, t1), (k2, t2)) in candidates.items():
+            r = _ratio(_runs(rows, k1, n, t1), _runs(rows, k2, n, t2))
+            if r is not None:
+                out[name] = r
     return out
 
 
@@ -423,7 +442,7 @@ def table(result: dict[str, Any]) -> str:
                 f"{oh['gym_make_step_us'] - 1e6 / rust1:.1f} us per call)"
             )
     if result.get("ratios"):
-        lines += ["", "ratios (same run):"]
+        lines += ["", "ratios (same run; the median over the repeats of back-to-back runs):"]
         lines += [f"  {k}: {v:.2f}" for k, v in result["ratios"].items()]
     for a in result.get("arithmetic") or []:
         lines.append(
