@@ -992,9 +992,11 @@ fn step_block<D: Dynamics>(
         let mut k1 = [[0.0; LANES]; 6];
         k.dynamics.derivatives_block(&c, &s, &flow, &t, &mut k1, count);
         let mut pressure_end = [0.0; LANES];
+        let mut floor = [0.0; LANES];
         for l in 0..count {
             pressure[l] = water.pressure(c.water_density[l], s[Z][l] + 0.5 * dt * k1[Z][l]);
             pressure_end[l] = water.pressure(c.water_density[l], s[Z][l] + dt * k1[Z][l]);
+            floor[l] = k.pump.expel_limit(pressure[l]);
         }
         // The valve and slew phases: a lane loop for the pumps that only slew (most of them, most
         // of the time), then lane by lane for those whose valve is switching or must switch. The
@@ -1004,14 +1006,14 @@ fn step_block<D: Dynamics>(
             for l in 0..count {
                 let st = &mut pumps[tank][l];
                 slews[l] = k.pump.only_slews(st, cmd[tank][l]);
-                let (water, flow) = k.pump.slew(st.flow, cmd[tank][l] * k.pump.max_flow, dt);
+                let (water, flow) = k.pump.slew(st.flow, cmd[tank][l] * k.pump.max_flow, floor[l], dt);
                 // 0.0 + water: what `phases` returns (its sum starts at zero), bit for bit.
                 moved[tank][l] = if slews[l] { 0.0 + water } else { 0.0 };
                 st.flow = if slews[l] { flow } else { st.flow };
             }
             for l in 0..BLOCK {
                 if run[l] && !slews[l] {
-                    moved[tank][l] = k.pump.phases(&mut pumps[tank][l], cmd[tank][l], dt);
+                    moved[tank][l] = k.pump.phases(&mut pumps[tank][l], cmd[tank][l], floor[l], dt);
                 }
             }
         }

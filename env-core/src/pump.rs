@@ -78,16 +78,25 @@ impl Pump {
         pressure_end: f64,
         dt: f64,
     ) -> f64 {
-        let moved = self.phases(st, command, dt);
+        let moved = self.phases(st, command, self.expel_limit(pressure), dt);
         let (flow, mean) = self.limit(st.flow, moved, ballast, pressure, pressure_end, dt);
         st.flow = flow;
         mean
     }
 
-    /// The valve and slew phases of [`Pump::advance`]: updates the state and returns the water
-    /// moved over the step (kg), before the pressure and tank limits.
+    /// The expelling flow the head at gauge pressure `pressure` allows (kg/s, <= 0).
     #[inline(always)]
-    pub fn phases(&self, st: &mut PumpState, command: f64, dt: f64) -> f64 {
+    pub fn expel_limit(&self, pressure: f64) -> f64 {
+        -self.max_flow * self.expel_fraction(pressure)
+    }
+
+    /// The valve and slew phases of [`Pump::advance`]: updates the state and returns the water
+    /// moved over the step (kg), before the tank limits. The pump's flow profile over the step
+    /// is piecewise linear; the water it moves is that profile clipped at `floor` (the expelling
+    /// limit of the head at mid-step), piece by piece, so that a pump slewing into the limit
+    /// part-way through the step moves what the limit lets through, not the clipped mean.
+    #[inline(always)]
+    pub fn phases(&self, st: &mut PumpState, command: f64, floor: f64, dt: f64) -> f64 {
         let target = command * self.max_flow;
         let want = if target > 0.0 {
             VALVE_FLOOD
@@ -131,17 +140,17 @@ impl Pump {
                 }
                 let to_zero = st.flow.abs() / self.slew_rate;
                 if to_zero <= time {
-                    moved += 0.5 * st.flow * to_zero;
+                    moved += clipped_area(st.flow, 0.0, to_zero, floor);
                     st.flow = 0.0;
                     time -= to_zero;
                     continue;
                 }
                 let next = st.flow - st.flow.signum() * self.slew_rate * time;
-                moved += 0.5 * (st.flow + next) * time;
+                moved += clipped_area(st.flow, next, time, floor);
                 st.flow = next;
                 break;
             }
-            let (water, flow) = self.slew(st.flow, target, time);
+            let (water, flow) = self.slew(st.flow, target, floor, time);
             moved += water;
             st.flow = flow;
             break;
@@ -150,8 +159,8 @@ impl Pump {
     }
 
     /// Whether [`Pump::phases`] under this command is a plain slew toward it: no valve switch
-    /// under way and none needed. Then the phases are exactly `0.0 + slew(flow, target, dt).0`
-    /// and `slew(..).1`, which a lane loop computes without branches.
+    /// under way and none needed. Then the phases are exactly `0.0 + slew(flow, target, floor,
+    /// dt).0` and `slew(..).1`, which a lane loop computes without branches.
     #[inline(always)]
     pub fn only_slews(&self, st: &PumpState, command: f64) -> bool {
         let target = command * self.max_flow;
@@ -166,15 +175,19 @@ impl Pump {
         (st.switch_left <= 0.0) & !((want != VALVE_NONE) & (want != st.valve))
     }
 
-    /// Slew from `flow` toward `target` for `time`: (water moved, the flow at the end).
+    /// Slew from `flow` toward `target` for `time`: (water moved with the flow clipped at
+    /// `floor`, the flow at the end).
     #[inline(always)]
-    pub fn slew(&self, flow: f64, target: f64, time: f64) -> (f64, f64) {
+    pub fn slew(&self, flow: f64, target: f64, floor: f64, time: f64) -> (f64, f64) {
         let ramp = (target - flow).abs() / self.slew_rate;
         let next = flow + (target - flow).signum() * self.slew_rate * time;
         if ramp <= time {
-            (0.5 * (flow + target) * ramp + target * (time - ramp), target)
+            (
+                clipped_area(flow, target, ramp, floor) + target.max(floor) * (time - ramp),
+                target,
+            )
         } else {
-            (0.5 * (flow + next) * time, next)
+            (clipped_area(flow, next, time, floor), next)
         }
     }
 
@@ -215,6 +228,25 @@ impl Pump {
     }
 }
 
+/// The water moved by a flow that goes linearly from `start` to `end` over `time`, clipped
+/// below at `floor`: the area under max(flow, floor). Without clipping it is exactly the
+/// trapezoid 0.5 (start + end) time.
+#[inline(always)]
+fn clipped_area(start: f64, end: f64, time: f64, floor: f64) -> f64 {
+    let (start_clipped, end_clipped) = (start < floor, end < floor);
+    // Where the line crosses the floor, as a fraction of the piece (used only when it does).
+    let s = (floor - start) / if start_clipped != end_clipped { end - start } else { 1.0 };
+    if !start_clipped && !end_clipped {
+        0.5 * (start + end) * time
+    } else if start_clipped && end_clipped {
+        floor * time
+    } else if start_clipped {
+        floor * (s * time) + 0.5 * (floor + end) * ((1.0 - s) * time)
+    } else {
+        0.5 * (start + floor) * (s * time) + floor * ((1.0 - s) * time)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -235,8 +267,10 @@ mod tests {
             switching in proptest::bool::ANY, left_frac in 0.0f64..1.0,
             command_kind in 0usize..4, command_frac in -1.0f64..1.0,
             dt in proptest::sample::select(vec![0.01, 0.1, 0.125, 0.25, 0.5, 1.0]),
+            floor_frac in proptest::sample::select(vec![1.0, 0.0, 0.3, 0.77]),
         ) {
             let p = pump();
+            let floor = -floor_frac * p.max_flow;
             let flow = match flow_kind { 0 => 0.0, 1 => p.max_flow, 2 => -p.max_flow, _ => flow_frac * p.max_flow };
             let command = match command_kind { 0 => 0.0, 1 => 1.0, 2 => -1.0, _ => command_frac };
             let st = PumpState {
@@ -249,12 +283,59 @@ mod tests {
             proptest::prop_assert_eq!(p.only_slews(&st, command), !switching && (want == VALVE_NONE || want == valve));
             if p.only_slews(&st, command) {
                 let mut after = st;
-                let moved = p.phases(&mut after, command, dt);
-                let (water, end) = p.slew(st.flow, command * p.max_flow, dt);
+                let moved = p.phases(&mut after, command, floor, dt);
+                let (water, end) = p.slew(st.flow, command * p.max_flow, floor, dt);
                 proptest::prop_assert_eq!(moved.to_bits(), (0.0 + water).to_bits());
                 proptest::prop_assert_eq!(after, PumpState { flow: end, ..st });
             }
         }
+    }
+
+    #[test]
+    fn clipped_area_is_the_trapezoid_above_the_floor_and_the_integral_across_it() {
+        // Unclipped: the trapezoid, bit for bit.
+        assert_eq!(clipped_area(0.3, -0.2, 0.7, -0.5), 0.5 * (0.3 + -0.2) * 0.7);
+        assert_eq!(clipped_area(-0.6, -0.9, 0.5, -0.5), -0.5 * 0.5);
+        // Across the floor: against a fine midpoint sum of max(flow, floor).
+        for (a, b, floor) in [
+            (0.0, -1.0, -0.4),
+            (-1.0, 0.2, -0.3),
+            (-0.1, -0.8, -0.5),
+            (-0.9, 0.0, 0.0),
+        ] {
+            let n = 200_000;
+            let numeric: f64 = (0..n)
+                .map(|i| {
+                    let x = (i as f64 + 0.5) / n as f64;
+                    (a + (b - a) * x).max(floor) * (0.3 / n as f64)
+                })
+                .sum();
+            let exact = clipped_area(a, b, 0.3, floor);
+            assert!((exact - numeric).abs() < 1e-9, "{a} {b} {floor}: {exact} vs {numeric}");
+        }
+    }
+
+    #[test]
+    fn a_pump_slewing_into_its_pressure_limit_moves_only_what_the_limit_lets_through() {
+        let p = pump();
+        // Half the expelling flow at this head.
+        let pressure = p.rated_pressure * (1.0 - 0.5 * (1.0 - p.knee));
+        assert!((p.expel_fraction(pressure) - 0.5).abs() < 1e-12);
+        let mut st = PumpState {
+            flow: 0.0,
+            valve: VALVE_EXPEL,
+            switch_left: 0.0,
+            switch_to: 0.0,
+        };
+        // One 0.5 s step: the flow ramps from 0 toward -Qmax and meets -Qmax/2 at 0.25 s.
+        let mean = p.advance(&mut st, -1.0, 0.0, pressure, pressure, 0.5);
+        let expect = -(0.0625 + 0.125) * p.max_flow / 0.5;
+        assert!((mean - expect).abs() < 1e-15, "{mean} vs {expect}");
+        assert!(
+            (st.flow + 0.5 * p.max_flow).abs() < 1e-15,
+            "the kept flow is the limit: {}",
+            st.flow
+        );
     }
 
     #[test]

@@ -42,22 +42,30 @@ fn rk4_error_falls_sixteen_fold_when_the_step_halves() {
 
 /// A 600 s dive with pump reversals, noise off, at a given physics step.
 fn dive(physics_step: f64) -> Vec<f64> {
+    dive_with(physics_step, |k| match k {
+        0..=39 => [0.6, 0.4],
+        40..=199 => [0.0, 0.0],
+        200..=229 => [-0.8, -0.5],
+        230..=399 => [0.1, -0.1],
+        _ => [-0.2, 0.3],
+    })
+}
+
+/// A 600 s noise-free dive under a command schedule (one command pair per second).
+fn dive_with(physics_step: f64, commands: fn(usize) -> [f64; 2]) -> Vec<f64> {
     let mut p = quiet_auv();
     p.timing.physics_step = physics_step;
     let mut one = One::new(p);
     (0..600)
         .map(|k| {
-            let c = match k {
-                0..=39 => [0.6, 0.4],
-                40..=199 => [0.0, 0.0],
-                200..=229 => [-0.8, -0.5],
-                230..=399 => [0.1, -0.1],
-                _ => [-0.2, 0.3],
-            };
-            one.step(&c);
+            one.step(&commands(k));
             one.depth()
         })
         .collect()
+}
+
+fn max_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
 
 #[test]
@@ -87,5 +95,27 @@ fn the_dive_error_falls_at_second_order_across_the_pump_head_limit() {
     let (coarse, half) = (error(0.1), error(0.05));
     eprintln!("max depth error against 0.005 s: {coarse:e} m at 0.1 s, {half:e} m at 0.05 s");
     assert!(coarse < 2e-4, "{coarse}");
+    assert!(coarse / half > 3.0, "error ratio per halving {}", coarse / half);
+}
+
+#[test]
+fn full_flow_reversals_below_the_pressure_knee_stay_second_order() {
+    // Bang-bang every 7 s: the dive passes 58-65 m with the pump slewing into its pressure
+    // limit part-way through physics steps. Clipping only the step's mean flow at the limit
+    // left 8.5e-4 m at 0.1 s, jumping with where the crossing fell; the clipped flow profile
+    // leaves 1.9e-5 m.
+    let bang_bang = |k: usize| {
+        if (k / 7).is_multiple_of(2) {
+            [1.0, 1.0]
+        } else {
+            [-1.0, -0.3]
+        }
+    };
+    let fine = dive_with(0.005, bang_bang);
+    let coarse = max_difference(&dive_with(0.1, bang_bang), &fine);
+    let half = max_difference(&dive_with(0.05, bang_bang), &fine);
+    eprintln!("bang-bang: max depth error {coarse:e} m at 0.1 s, {half:e} m at 0.05 s");
+    assert!(fine[599] > 100.0, "the dive must pass the knee: {}", fine[599]);
+    assert!(coarse < 1e-4, "{coarse}");
     assert!(coarse / half > 3.0, "error ratio per halving {}", coarse / half);
 }
