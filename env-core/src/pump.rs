@@ -98,13 +98,7 @@ impl Pump {
     #[inline(always)]
     pub fn phases(&self, st: &mut PumpState, command: f64, floor: f64, dt: f64) -> f64 {
         let target = command * self.max_flow;
-        let want = if target > 0.0 {
-            VALVE_FLOOD
-        } else if target < 0.0 {
-            VALVE_EXPEL
-        } else {
-            VALVE_NONE
-        };
+        let want = valve_for(target);
         let mut time = dt;
         // Integral of the flow over the step (kg).
         let mut moved = 0.0;
@@ -164,13 +158,7 @@ impl Pump {
     #[inline(always)]
     pub fn only_slews(&self, st: &PumpState, command: f64) -> bool {
         let target = command * self.max_flow;
-        let want = if target > 0.0 {
-            VALVE_FLOOD
-        } else if target < 0.0 {
-            VALVE_EXPEL
-        } else {
-            VALVE_NONE
-        };
+        let want = valve_for(target);
         // (A NaN switch time, never reached, fails the first test and takes the full phases.)
         (st.switch_left <= 0.0) & !((want != VALVE_NONE) & (want != st.valve))
     }
@@ -225,6 +213,18 @@ impl Pump {
         let q = flow.abs();
         let head = if flow < 0.0 { pressure } else { 0.0 };
         self.idle_power * q / self.max_flow + head * q / (density * self.efficiency)
+    }
+}
+
+/// The valve position a flow `target` needs (VALVE_NONE for zero).
+#[inline(always)]
+fn valve_for(target: f64) -> f64 {
+    if target > 0.0 {
+        VALVE_FLOOD
+    } else if target < 0.0 {
+        VALVE_EXPEL
+    } else {
+        VALVE_NONE
     }
 }
 
