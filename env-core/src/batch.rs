@@ -1109,8 +1109,8 @@ fn finish_and_write<D: Dynamics>(
 }
 
 /// One control step of lane `l` alone, with the scalar model: the same arithmetic as the block
-/// path (the block derivatives equal the scalar ones bit for bit, and [`rk4_block`] is
-/// [`rk4_step`] lane by lane), without the block's 16-lane arrays. For blocks with one or two
+/// path (the block derivatives equal the scalar ones bit for bit, and [`rk4_block_from`] is
+/// [`rk4_step_from`] lane by lane), without the block's 16-lane arrays. For blocks with one or two
 /// running lanes (a single environment, the last block of a batch, a masked step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]

@@ -171,27 +171,10 @@ pub trait Dynamics: Sync + Send {
     }
 }
 
-/// [`rk4_step`] for lanes `0..count` of a block at once, with the same arithmetic lane by lane.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub fn rk4_block<D: Dynamics>(
-    d: &D,
-    c: &BlockConditions,
-    s: &mut [Lanes; 6],
-    flow: &[Lanes; 2],
-    t: &Lanes,
-    dt: f64,
-    cap: f64,
-    count: usize,
-) {
-    let mut k1 = [[0.0; LANES]; 6];
-    d.derivatives_block(c, s, flow, t, &mut k1, count);
-    rk4_block_from(d, c, s, &k1, flow, t, dt, cap, count);
-}
-
-/// [`rk4_block`] given the first stage `k1` (the derivatives at the start of the step, with
-/// the flows in its ballast rows): the stepper evaluates it before the pumps, whose pressure
-/// limit needs the depth rate.
+/// [`rk4_step_from`] for lanes `0..count` of a block at once, with the same arithmetic lane by
+/// lane: one RK4 step given its first stage `k1` (the derivatives at the start of the step, with
+/// the flows in its ballast rows; the stepper evaluates it before the pumps, whose pressure limit
+/// needs the depth rate).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn rk4_block_from<D: Dynamics>(
