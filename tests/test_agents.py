@@ -52,7 +52,7 @@ def test_train_ppo_cli(tmp_path):
     from stable_baselines3 import PPO
 
     model = PPO.load(out / "model.zip", device="cpu")
-    a, _ = model.predict(np.zeros((3, 9), dtype=np.float32), deterministic=True)
+    a, _ = model.predict(np.zeros((3, 14), dtype=np.float32), deterministic=True)
     assert a.shape == (3, 2)
     assert (out / "vecnormalize.pkl").exists()
     assert (out / "best" / "model.zip").exists()
@@ -78,7 +78,7 @@ def test_train_sac_script(tmp_path):
 
     model = SAC.load(out / "model.zip", device="cpu")
     assert model.num_timesteps >= 2000
-    a, _ = model.predict(np.zeros((2, 9), dtype=np.float32), deterministic=True)
+    a, _ = model.predict(np.zeros((2, 14), dtype=np.float32), deterministic=True)
     assert a.shape == (2, 2) and np.all(np.abs(a) <= 1)
 
 
@@ -114,7 +114,7 @@ def test_residual_policy_starts_as_the_lqr():
 
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
-    obs = rng.uniform(-0.01, 0.01, size=(16, 9))
+    obs = rng.uniform(-0.01, 0.01, size=(16, 14))
     obs[:, 1] = rng.uniform(0.1, 0.6, size=16)
     obs[:4, 0] = [-0.6, 0.3, -0.002, 0.001]  # saturated and unsaturated commands
     g = lqr_obs_gain()

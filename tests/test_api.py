@@ -24,17 +24,17 @@ def test_make_without_prior_import():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "(9,) 1200"
+    assert out.stdout.strip() == "(14,) 1200"
 
 
 def test_spaces_and_registration():
     env = gym.make("VBSHover-v0")
     assert env.action_space == gym.spaces.Box(-1, 1, (2,), np.float32)
-    assert env.observation_space == gym.spaces.Box(-1, 1, (9,), np.float32)
+    assert env.observation_space == gym.spaces.Box(-1, 1, (14,), np.float32)
     assert np.isfinite(env.observation_space.low).all() and np.isfinite(env.observation_space.high).all()
     buoy = gym.make("VBSBuoy-v0")
     assert buoy.action_space == gym.spaces.Box(-1, 1, (1,), np.float32)
-    assert buoy.observation_space.shape == (5,)
+    assert buoy.observation_space.shape == (9,)
     # No registered TimeLimit: the env truncates itself at its parameters' episode.max_time.
     assert gym.spec("VBSHover-v0").max_episode_steps is None
     assert env.unwrapped.max_episode_steps == 1200
@@ -134,7 +134,7 @@ def test_stub_and_marker_ship_with_the_package():
 def test_core_batch_env_directly():
     b = vbs_gym._core.BatchEnv(None, num_envs=3, seed=5)
     obs, info = b.reset()
-    assert obs.shape == (3, 9) and obs.dtype == np.float32
+    assert obs.shape == (3, 14) and obs.dtype == np.float32
     out = b.step(np.zeros((3, 2)))
     assert len(out) == 5 and out[1].dtype == np.float64 and out[2].dtype == np.bool_
     assert b.times().tolist() == [1.0, 1.0, 1.0]

@@ -215,7 +215,7 @@ def test_lqr_gain_is_the_applied_2x6_gain():
     params = pol.params
     o = params["observation"]
     x = np.array([0.01, 0.001, 0.01, -0.5, 0.1, -0.05])  # w, q, theta, z - target, m1, m2
-    obs = np.zeros(9, dtype=np.float32)
+    obs = np.zeros(14, dtype=np.float32)
     obs[0] = x[3] / o["depth_error_scale"]
     obs[1] = (60.0 + x[3]) / o["depth_scale"]
     obs[2] = x[0] / o["heave_velocity_scale"]

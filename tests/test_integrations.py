@@ -40,7 +40,7 @@ def test_vbs_vec_env_protocol():
     assert isinstance(venv, VecEnv) and venv.num_envs == 4
     assert venv.seed(10) == [10, 11, 12, 13]
     obs = venv.reset()
-    assert obs.shape == (4, 9) and obs.dtype == np.float32
+    assert obs.shape == (4, 14) and obs.dtype == np.float32
     # the seeds reach the environments: env i gets the stream of seed 10 + i
     single = VBSHoverEnv(**SHORT)
     assert_same(obs[2], single.reset(seed=12)[0])
@@ -60,7 +60,7 @@ def test_vbs_vec_env_protocol():
                 assert k in infos[i]
             if dones[i]:
                 ended += 1
-                assert infos[i]["terminal_observation"].shape == (9,)
+                assert infos[i]["terminal_observation"].shape == (14,)
                 assert not np.array_equal(infos[i]["terminal_observation"], obs[i])
                 # flooding ends by termination (crush depth), expelling by truncation
                 assert infos[i]["TimeLimit.truncated"] == (i % 2 == 1)
@@ -130,7 +130,7 @@ def test_sb3_subproc_vec_env():
     try:
         venv.seed(0)
         obs = venv.reset()
-        assert obs.shape == (2, 9)
+        assert obs.shape == (2, 14)
         truncated = 0
         for t in range(25):
             obs, rew, dones, infos = venv.step(np.zeros((2, 2), np.float32))
@@ -138,7 +138,7 @@ def test_sb3_subproc_vec_env():
             if dones.any():
                 assert t == 19 and dones.all()
                 truncated += sum(info["TimeLimit.truncated"] for info in infos)
-                assert all(info["terminal_observation"].shape == (9,) for info in infos)
+                assert all(info["terminal_observation"].shape == (14,) for info in infos)
         assert truncated == 2
     finally:
         venv.close()
@@ -155,6 +155,6 @@ def test_torchrl_gym_wrapper(mode):
     check_env_specs(env)
     td = env.rollout(100, break_when_any_done=False)
     assert td.batch_size == (4, 100)
-    assert td["next", "observation"].shape == (4, 100, 9)
+    assert td["next", "observation"].shape == (4, 100, 14)
     assert td["next", "done"].any()  # crossed episode ends (30-step episodes)
     env.close()

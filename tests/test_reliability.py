@@ -630,7 +630,7 @@ def test_soak_detects_faults():
     from vbs_gym.tools import soak
 
     result = soak.SoakResult()
-    obs = np.zeros((2, 9), np.float32)
+    obs = np.zeros((2, 14), np.float32)
     obs[1, 0] = np.nan
     info = {k: np.zeros(2) for k in vbs_gym._common.INFO_KEYS}
     soak._check(result, "g", obs, np.zeros(2), info, np.array([False, True]))

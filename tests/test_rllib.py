@@ -99,13 +99,13 @@ def test_training_smoke(train_rllib, tmp_path):
     lines = (tmp_path / "run" / "progress.jsonl").read_text().splitlines()
     assert len(lines) == 2
 
-    # The exported policy: TorchScript, obs (n, 9) -> actions (n, 2), what `vbs-gym eval` runs.
+    # The exported policy: TorchScript, obs (n, 14) -> actions (n, 2), what `vbs-gym eval` runs.
     import torch
 
     from vbs_gym.evaluation.policies import policy_factory
 
     module = torch.jit.load(s["policy"])
-    y = module(torch.zeros(5, 9))
+    y = module(torch.zeros(5, 14))
     assert tuple(y.shape) == (5, 2) and torch.isfinite(y).all()
     name, make = policy_factory(s["policy"])
     envs = vbs_gym.VBSHoverVectorEnv(3)

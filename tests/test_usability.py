@@ -281,7 +281,7 @@ def test_vbsvecenv_indices_autoreset_mode_and_ids():
     with pytest.raises(OptionError, match="same-step"):
         VBSVecEnv(2, autoreset_mode="same_step")
     sea = VBSVecEnv(2, env_id="VBSBuoySea-v0")
-    assert sea.venv.config.base == "buoy_sea" and sea.observation_space.shape == (5,)
+    assert sea.venv.config.base == "buoy_sea" and sea.observation_space.shape == (9,)
     sea.reset()
     sea.step(np.zeros((2, 1), np.float32))
     with pytest.raises(OptionError, match="env_id"):
@@ -427,7 +427,7 @@ def test_torchrl_gymenv_single_and_vector():
     env = GymEnv("VBSHover-v0")  # passes frameskip=1 and retries without it on our TypeError
     check_env_specs(env)
     td = env.rollout(5)
-    assert td["next", "observation"].shape == (5, 9)
+    assert td["next", "observation"].shape == (5, 14)
     env.close()
     venv = GymEnv("vbs_gym:VBSHover-v0", num_envs=2, max_episode_steps=3)  # AsyncVectorEnv: its spawned workers import vbs_gym by the id
     td = venv.rollout(8, break_when_any_done=False)

@@ -28,7 +28,7 @@ def test_make_vec_uses_the_native_vector_env():
     assert isinstance(envs.unwrapped, VBSHoverVectorEnv)
     assert envs.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     assert envs.autoreset_mode == AutoresetMode.NEXT_STEP
-    assert envs.single_observation_space == gym.spaces.Box(-1, 1, (9,), np.float32)
+    assert envs.single_observation_space == gym.spaces.Box(-1, 1, (14,), np.float32)
     assert envs.action_space.shape == (3, 2)
     envs = gym.make_vec("VBSBuoy-v0", num_envs=2, autoreset_mode="SameStep")
     assert isinstance(envs.unwrapped, VBSBuoyVectorEnv)

@@ -91,6 +91,21 @@ fn observation_scales<'py>(py: Python<'py>, params_json: Option<&str>, base: &st
     Ok(d)
 }
 
+/// The largest per-step value of each reward cost term of `base` (over `params_json`),
+/// `[depth, energy, pitch]` (docs/model.md section 12).
+#[pyfunction]
+#[pyo3(signature = (params_json=None, base="auv"))]
+fn step_cost_bounds(params_json: Option<&str>, base: &str) -> VbsResult<[f64; 3]> {
+    Ok(params_from(params_json, base)?.step_cost_bounds())
+}
+
+/// The cost charged on the step that terminates an episode of `base` (over `params_json`).
+#[pyfunction]
+#[pyo3(signature = (params_json=None, base="auv"))]
+fn termination_cost(params_json: Option<&str>, base: &str) -> VbsResult<f64> {
+    Ok(params_from(params_json, base)?.termination_cost())
+}
+
 fn obs_names(layout: &[observation::Entry]) -> Vec<&'static str> {
     layout.iter().map(|e| e.name()).collect()
 }
@@ -104,6 +119,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linearize, m)?)?;
     m.add_function(wrap_pyfunction!(rust_throughput, m)?)?;
     m.add_function(wrap_pyfunction!(observation_scales, m)?)?;
+    m.add_function(wrap_pyfunction!(step_cost_bounds, m)?)?;
+    m.add_function(wrap_pyfunction!(termination_cost, m)?)?;
     m.add("AUV_OBS_DIM", env_core::AUV_OBS_DIM)?;
     m.add("BUOY_OBS_DIM", env_core::BUOY_OBS_DIM)?;
     m.add("AUV_OBS_NAMES", PyTuple::new(m.py(), obs_names(&observation::AUV))?)?;

@@ -76,6 +76,13 @@ lane_fields!(
     energy_total,
     // 1 when the last step went non-finite (the state was kept).
     fault,
+    // What the agent and the ballast loop saw: the last action (clipped), the integral of the
+    // observed depth error (m s) and the last ballast readings (kg).
+    last_command1,
+    last_command2,
+    depth_error_integral,
+    measured_ballast1,
+    measured_ballast2,
     // Episode draws.
     target_depth,
     drag_coefficient,

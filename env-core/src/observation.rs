@@ -23,12 +23,24 @@ pub enum Entry {
     Ballast(usize),
     /// Pump flow of tank k (kg/s, positive floods).
     PumpFlow(usize),
+    /// The depth error again, as tanh(e / depth_error_fine_scale): hover errors of centimetres
+    /// span a good part of [-1, 1] where the 100 m scale shows them as 1e-4.
+    DepthErrorFine,
+    /// The heave velocity again, as tanh(w / heave_velocity_fine_scale) (hover: cm/s).
+    HeaveVelocityFine,
+    /// The agent's last action, entry k (clipped to [-1, 1]; 0 after a reset).
+    LastCommand(usize),
+    /// Integral of the observed depth error (m s), accumulated while |e| < integral_band and
+    /// clamped to +-integral_limit; what a memoryless policy needs against a steady offset.
+    DepthErrorIntegral,
 }
 
 use Entry::*;
 
-/// The AUV's observation, in row order.
-pub const AUV: [Entry; 9] = [
+/// The AUV's observation, in row order. The first nine entries are the measured quantities on
+/// their dive scales (the layout before the learning entries were added, which models trained
+/// on it read as a prefix); the rest are the learning entries.
+pub const AUV: [Entry; 14] = [
     DepthError,
     Depth,
     HeaveVelocity,
@@ -38,10 +50,26 @@ pub const AUV: [Entry; 9] = [
     Ballast(1),
     PumpFlow(0),
     PumpFlow(1),
+    DepthErrorFine,
+    HeaveVelocityFine,
+    LastCommand(0),
+    LastCommand(1),
+    DepthErrorIntegral,
 ];
 
-/// The buoy's observation (no pitch, one tank), in row order.
-pub const BUOY: [Entry; 5] = [DepthError, Depth, HeaveVelocity, Ballast(0), PumpFlow(0)];
+/// The buoy's observation (no pitch, one tank), in row order: five measured entries, then the
+/// learning entries.
+pub const BUOY: [Entry; 9] = [
+    DepthError,
+    Depth,
+    HeaveVelocity,
+    Ballast(0),
+    PumpFlow(0),
+    DepthErrorFine,
+    HeaveVelocityFine,
+    LastCommand(0),
+    DepthErrorIntegral,
+];
 
 /// Observation length of the AUV.
 pub const AUV_OBS_DIM: usize = AUV.len();
@@ -69,16 +97,32 @@ impl Entry {
             Ballast(_) => "ballast2",
             PumpFlow(0) => "pump_flow1",
             PumpFlow(_) => "pump_flow2",
+            DepthErrorFine => "depth_error_fine",
+            HeaveVelocityFine => "heave_velocity_fine",
+            LastCommand(0) => "last_command1",
+            LastCommand(_) => "last_command2",
+            DepthErrorIntegral => "depth_error_integral",
         }
+    }
+
+    /// Whether the row holds tanh(x / scale) (the fine entries) rather than clip(x / scale).
+    #[inline(always)]
+    pub fn saturates(self) -> bool {
+        matches!(self, DepthErrorFine | HeaveVelocityFine)
     }
 }
 
-/// A physical observation before scaling: the readings (or the true state) and the depth error.
+/// A physical observation before scaling: the readings (or the true state), the depth error,
+/// the last action and the depth-error integral.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measured {
     /// Depth minus target (m, positive too deep).
     pub depth_error: f64,
     pub readings: Readings,
+    /// The agent's last action (clipped to [-1, 1]).
+    pub last_command: [f64; 2],
+    /// m s.
+    pub depth_error_integral: f64,
 }
 
 impl Measured {
@@ -94,9 +138,14 @@ impl Measured {
             PitchRate => r.pitch_rate,
             Ballast(k) => r.ballast[k],
             PumpFlow(k) => r.pump_flow[k],
+            DepthErrorFine => self.depth_error,
+            HeaveVelocityFine => r.heave_velocity,
+            LastCommand(k) => self.last_command[k],
+            DepthErrorIntegral => self.depth_error_integral,
         }
     }
 
+    /// Set one entry's value (the fine entries repeat a dive-scale entry and set nothing).
     #[inline(always)]
     fn set(&mut self, e: Entry, x: f64) {
         let r = &mut self.readings;
@@ -108,6 +157,9 @@ impl Measured {
             PitchRate => r.pitch_rate = x,
             Ballast(k) => r.ballast[k] = x,
             PumpFlow(k) => r.pump_flow[k] = x,
+            DepthErrorFine | HeaveVelocityFine => {}
+            LastCommand(k) => self.last_command[k] = x,
+            DepthErrorIntegral => self.depth_error_integral = x,
         }
     }
 }
@@ -131,6 +183,12 @@ pub struct Scales {
     pub capacity: f64,
     /// Maximum pump flow (kg/s).
     pub max_flow: f64,
+    /// m.
+    pub depth_error_fine: f64,
+    /// m/s.
+    pub heave_velocity_fine: f64,
+    /// m s.
+    pub depth_error_integral: f64,
 }
 
 impl Scales {
@@ -145,6 +203,9 @@ impl Scales {
             pitch_rate: o.pitch_rate_scale,
             capacity: p.vbs.tank_capacity,
             max_flow: p.vbs.max_flow,
+            depth_error_fine: o.depth_error_fine_scale,
+            heave_velocity_fine: o.heave_velocity_fine_scale,
+            depth_error_integral: o.integral_limit,
         }
     }
 
@@ -159,19 +220,26 @@ impl Scales {
             PitchRate => self.pitch_rate,
             Ballast(_) => self.capacity,
             PumpFlow(_) => self.max_flow,
+            DepthErrorFine => self.depth_error_fine,
+            HeaveVelocityFine => self.heave_velocity_fine,
+            LastCommand(_) => 1.0,
+            DepthErrorIntegral => self.depth_error_integral,
         }
     }
 
-    /// Each entry divided by its scale and clipped to [-1, 1], as f32, into `row`.
+    /// Each entry divided by its scale and clipped to [-1, 1] (the fine entries: tanh of the
+    /// ratio), as f32, into `row`.
     #[inline]
     pub fn scale_into(&self, m: &Measured, row: &mut [f32]) {
         for (slot, &e) in row.iter_mut().zip(layout(self.vehicle)) {
-            *slot = (m.value(e) / self.of(e)).clamp(-1.0, 1.0) as f32;
+            let x = m.value(e) / self.of(e);
+            *slot = if e.saturates() { x.tanh() } else { x.clamp(-1.0, 1.0) } as f32;
         }
     }
 
     /// Undo [`Scales::scale_into`] on one row (values the env clipped at ±1 stay clipped;
-    /// entries the vehicle lacks stay 0).
+    /// entries the vehicle lacks stay 0; the fine entries repeat dive-scale ones and are
+    /// skipped).
     #[inline]
     pub fn unscale(&self, row: &[f32]) -> Measured {
         let mut m = Measured::default();
@@ -195,8 +263,8 @@ mod tests {
             sorted.dedup();
             assert_eq!(sorted.len(), names.len(), "{names:?}");
         }
-        assert_eq!(layout(Vehicle::Auv).len(), 9);
-        assert_eq!(layout(Vehicle::Buoy).len(), 5);
+        assert_eq!(layout(Vehicle::Auv).len(), 14);
+        assert_eq!(layout(Vehicle::Buoy).len(), 9);
     }
 
     #[test]
@@ -212,13 +280,22 @@ mod tests {
                 ballast: [0.5, -1.0],
                 pump_flow: [0.02, -0.03],
             },
+            last_command: [0.25, -1.0],
+            depth_error_integral: -42.0,
         };
         let mut row = [0.0f32; AUV_OBS_DIM];
         s.scale_into(&m, &mut row);
         assert_eq!(row[0], (-3.0 / 100.0) as f32);
         assert_eq!(row[5], (0.5 / s.capacity) as f32);
+        // The learning entries, by hand: tanh(-3 m / 1 m), tanh(0.1 / 0.05), the action, and
+        // the integral over its 100 m s limit.
+        assert_eq!(row[9], (-3.0f64).tanh() as f32);
+        assert_eq!(row[10], 2.0f64.tanh() as f32);
+        assert_eq!(row[11], 0.25);
+        assert_eq!(row[12], -1.0);
+        assert_eq!(row[13], -0.42);
         let back = s.unscale(&row);
-        for e in AUV {
+        for e in AUV.into_iter().filter(|e| !e.saturates()) {
             let (a, b) = (back.value(e), m.value(e));
             assert!((a - b).abs() <= 1e-6 * s.of(e), "{e:?}: {a} vs {b}");
         }
@@ -233,6 +310,7 @@ mod tests {
                 depth: 500.0,
                 ..Readings::default()
             },
+            ..Measured::default()
         };
         let mut row = [0.0f32; BUOY_OBS_DIM];
         s.scale_into(&m, &mut row);

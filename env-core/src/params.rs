@@ -38,6 +38,43 @@ pub enum ObservationMode {
     State,
 }
 
+/// What the agent's action commands (docs/model.md section 12).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionMode {
+    /// One pump command per tank in [-1, 1] of the maximum flow (positive floods).
+    Flow,
+    /// One ballast set-point per tank in [-1, 1] of the tank capacity, tracked by the ballast
+    /// loop (`action.ballast_deadband`, `action.ballast_gain`) on the measured ballast.
+    Ballast,
+    /// Two set-points in [-1, 1] of the capacity: heave h (both tanks) and trim t (their
+    /// difference): tank 1 tracks clip(h + t), tank 2 clip(h - t). The AUV only.
+    HeaveTrim,
+}
+
+/// The action and, for the set-point modes, the ballast loop that turns it into pump commands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Action {
+    pub mode: ActionMode,
+    /// Ballast error (kg) within which the loop leaves the pump off, so that it does not chase
+    /// the ballast sensor's noise.
+    pub ballast_deadband: f64,
+    /// Fraction of the ballast error the loop asks the pump to move in one control period
+    /// (1: all of it, at up to the maximum flow).
+    pub ballast_gain: f64,
+}
+
+impl Default for Action {
+    fn default() -> Self {
+        Action {
+            mode: ActionMode::Flow,
+            ballast_deadband: 0.03,
+            ballast_gain: 1.0,
+        }
+    }
+}
+
 /// Myring hull profile (docs/model.md section 1). Lengths in m.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -230,9 +267,19 @@ pub struct Episode {
     pub max_time: f64,
     /// Seabed or crush depth (m): the episode terminates there.
     pub crush_depth: f64,
+    /// Largest pitch magnitude (rad): beyond it the episode terminates like a crash.
+    #[serde(default = "default_pitch_limit")]
+    pub pitch_limit: f64,
 }
 
-/// Reward r = -(w_depth |e_z|/depth_scale + w_energy E/energy_scale + w_pitch |theta|/pitch_scale).
+fn default_pitch_limit() -> f64 {
+    30.0_f64.to_radians()
+}
+
+/// Reward r = -(depth + energy + pitch + termination) per step (docs/model.md section 12):
+/// depth = w_depth |e_z|/depth_scale, energy = w_energy E/energy_scale, pitch =
+/// w_pitch |theta|/pitch_scale, each at most its bound ([`Params::step_cost_bounds`]), and on the
+/// step that terminates the episode the termination cost ([`Params::termination_cost`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Reward {
@@ -245,6 +292,11 @@ pub struct Reward {
     pub energy_scale: f64,
     /// Pitch (rad) that costs one unit per step.
     pub pitch_scale: f64,
+    /// Cost of the step that terminates the episode (seabed, crush depth, pitch limit, a
+    /// non-finite state). `null` (the default): (steps in the horizon + 1) times the largest
+    /// per-step cost, so that no terminated episode returns as much as any that survives.
+    #[serde(default)]
+    pub termination_cost: Option<f64>,
 }
 
 /// Observation scaling: each quantity is divided by its scale and clipped to [-1, 1].
@@ -257,6 +309,32 @@ pub struct Observation {
     pub heave_velocity_scale: f64,
     pub pitch_scale: f64,
     pub pitch_rate_scale: f64,
+    /// Fine depth-error scale (m): the `depth_error_fine` entry is tanh(e / scale).
+    #[serde(default = "default_depth_error_fine_scale")]
+    pub depth_error_fine_scale: f64,
+    /// Fine heave-velocity scale (m/s): `heave_velocity_fine` is tanh(w / scale).
+    #[serde(default = "default_heave_velocity_fine_scale")]
+    pub heave_velocity_fine_scale: f64,
+    /// The depth-error integral accumulates e dt only while |e| < this band (m), so the dive
+    /// does not wind it up.
+    #[serde(default = "default_integral_band")]
+    pub integral_band: f64,
+    /// The integral is clamped to +-this (m s) and observed divided by it.
+    #[serde(default = "default_integral_limit")]
+    pub integral_limit: f64,
+}
+
+fn default_depth_error_fine_scale() -> f64 {
+    1.0
+}
+fn default_heave_velocity_fine_scale() -> f64 {
+    0.05
+}
+fn default_integral_band() -> f64 {
+    3.0
+}
+fn default_integral_limit() -> f64 {
+    100.0
 }
 
 /// The stand-alone VBS (docs/model.md section 8, Table 2).
@@ -288,6 +366,8 @@ pub struct Params {
     pub episode: Episode,
     pub reward: Reward,
     pub observation: Observation,
+    #[serde(default)]
+    pub action: Action,
     pub buoy: Buoy,
 }
 
@@ -419,6 +499,9 @@ impl Params {
                 target_depth_range: None,
                 max_time: 1200.0,
                 crush_depth: 100.0,
+                // AUVs of this class keep within a few tens of degrees in hover; a policy that
+                // pitched to 46 deg found an unphysical hover (docs/model.md section 12).
+                pitch_limit: 30.0 * deg,
             },
             reward: Reward {
                 depth_weight: 1.0,
@@ -427,6 +510,7 @@ impl Params {
                 depth_scale: 10.0,
                 energy_scale: 100.0,
                 pitch_scale: 10.0 * deg,
+                termination_cost: None,
             },
             observation: Observation {
                 mode: ObservationMode::Sensors,
@@ -435,7 +519,12 @@ impl Params {
                 heave_velocity_scale: 0.5,
                 pitch_scale: 30.0 * deg,
                 pitch_rate_scale: 0.1,
+                depth_error_fine_scale: 1.0,
+                heave_velocity_fine_scale: 0.05,
+                integral_band: 3.0,
+                integral_limit: 100.0,
             },
+            action: Action::default(),
             buoy: Buoy {
                 mass: 26.65,
                 added_mass: 11.72,
@@ -456,6 +545,9 @@ impl Params {
         p.episode.max_time = 300.0;
         p.observation.depth_error_scale = 2.5;
         p.observation.depth_scale = 2.5;
+        p.observation.depth_error_fine_scale = 0.1;
+        p.observation.integral_band = 0.3;
+        p.observation.integral_limit = 10.0;
         p.reward.depth_scale = 0.5;
         // The VBS alone is lighter and faster: the largest step of the physics-step study that
         // keeps its dives within the 1e-3 m bound (5.9e-4 m under bang-bang in the tank; 1/12 s
@@ -474,6 +566,9 @@ impl Params {
         p.episode.max_time = 1200.0;
         p.observation.depth_error_scale = 100.0;
         p.observation.depth_scale = 100.0;
+        p.observation.depth_error_fine_scale = 1.0;
+        p.observation.integral_band = 3.0;
+        p.observation.integral_limit = 100.0;
         p.reward.depth_scale = 10.0;
         p
     }
@@ -695,6 +790,7 @@ impl Params {
             v.range("episode.target_depth_range", range, 0.0, e.crush_depth)?;
         }
         v.positive("episode.max_time", e.max_time)?;
+        v.within("episode.pitch_limit", e.pitch_limit, 1e-3, std::f64::consts::PI)?;
         if e.max_time < t.control_period {
             return Err(Error::param(
                 "episode.max_time",
@@ -710,6 +806,9 @@ impl Params {
         v.positive("reward.depth_scale", rw.depth_scale)?;
         v.positive("reward.energy_scale", rw.energy_scale)?;
         v.positive("reward.pitch_scale", rw.pitch_scale)?;
+        if let Some(c) = rw.termination_cost {
+            v.non_negative("reward.termination_cost", c)?;
+        }
 
         let o = &self.observation;
         v.positive("observation.depth_error_scale", o.depth_error_scale)?;
@@ -717,6 +816,21 @@ impl Params {
         v.positive("observation.heave_velocity_scale", o.heave_velocity_scale)?;
         v.positive("observation.pitch_scale", o.pitch_scale)?;
         v.positive("observation.pitch_rate_scale", o.pitch_rate_scale)?;
+        v.positive("observation.depth_error_fine_scale", o.depth_error_fine_scale)?;
+        v.positive("observation.heave_velocity_fine_scale", o.heave_velocity_fine_scale)?;
+        v.positive("observation.integral_band", o.integral_band)?;
+        v.positive("observation.integral_limit", o.integral_limit)?;
+
+        let a = &self.action;
+        v.non_negative("action.ballast_deadband", a.ballast_deadband)?;
+        v.within("action.ballast_gain", a.ballast_gain, 1e-6, 1.0)?;
+        if a.mode == ActionMode::HeaveTrim && self.vehicle == Vehicle::Buoy {
+            return Err(Error::param(
+                "action.mode",
+                "\"heave_trim\"",
+                "needs two tanks; the buoy has one (use \"flow\" or \"ballast\")",
+            ));
+        }
 
         let bu = &self.buoy;
         v.positive("buoy.mass", bu.mass)?;
@@ -729,6 +843,52 @@ impl Params {
     /// Physics steps per control step.
     pub fn substeps(&self) -> usize {
         (self.timing.control_period / self.timing.physics_step).round() as usize
+    }
+
+    /// Control steps in the horizon, `max_time / control_period` rounded up.
+    pub fn horizon_steps(&self) -> u64 {
+        (self.episode.max_time / self.timing.control_period - 1e-9)
+            .ceil()
+            .max(1.0) as u64
+    }
+
+    /// The largest value of each per-step cost term, [depth, energy, pitch] (the terms are
+    /// clipped to them, which the defaults never need):
+    /// - depth: a surviving vehicle is within [0, crush_depth) and so is the target, so
+    ///   |e_z| < crush_depth;
+    /// - energy: each pump draws at most idle_power + rated_pressure max_flow / (rho eta) (it
+    ///   cannot expel against more than its rated head), over one control period, with rho the
+    ///   lowest water density the parameters allow;
+    /// - pitch: a surviving vehicle is within the pitch limit.
+    pub fn step_cost_bounds(&self) -> [f64; 3] {
+        let rw = &self.reward;
+        let w = &self.water;
+        let mut density = w.density;
+        if self.randomization.enabled {
+            density = density.min(self.randomization.water_density[0]);
+        }
+        if w.pycnocline.enabled {
+            density -= w.pycnocline.density_jump.abs();
+        }
+        let v = &self.vbs;
+        let power = v.idle_power + v.rated_pressure * v.max_flow / (density.max(1.0) * v.efficiency);
+        let energy = self.tanks() as f64 * power * self.timing.control_period;
+        [
+            rw.depth_weight * self.episode.crush_depth / rw.depth_scale,
+            rw.energy_weight * energy / rw.energy_scale,
+            rw.pitch_weight * self.episode.pitch_limit / rw.pitch_scale,
+        ]
+    }
+
+    /// The cost of a terminating step: `reward.termination_cost`, or by default
+    /// (horizon_steps + 1) x the sum of [`Params::step_cost_bounds`]. Then a terminated
+    /// episode costs more than horizon_steps steps at the largest cost, the most any surviving
+    /// episode can cost, undiscounted or discounted (docs/model.md section 12).
+    pub fn termination_cost(&self) -> f64 {
+        self.reward.termination_cost.unwrap_or_else(|| {
+            let max_step: f64 = self.step_cost_bounds().iter().sum();
+            (self.horizon_steps() + 1) as f64 * max_step
+        })
     }
 
     /// Number of pumps (and tanks) of the vehicle.

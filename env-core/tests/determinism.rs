@@ -97,7 +97,8 @@ fn a_batch_of_n_equals_n_batches_of_one() {
         batch.step(&a, out.buffers()).unwrap();
         for (i, (e, o)) in singles.iter_mut().enumerate() {
             e.step(&a[2 * i..2 * i + 2], o.buffers()).unwrap();
-            assert_eq!(o.obs[..], out.obs[9 * i..9 * i + 9], "env {i} step {k}");
+            let d = e.obs_dim();
+            assert_eq!(o.obs[..], out.obs[d * i..d * (i + 1)], "env {i} step {k}");
             assert_eq!(o.reward[0].to_bits(), out.reward[i].to_bits());
             assert_eq!(o.depth[0].to_bits(), out.depth[i].to_bits());
         }
@@ -168,7 +169,8 @@ fn a_masked_step_leaves_inactive_environments_and_their_rows_untouched() {
         for i in 0..n {
             if active[i] {
                 assert_eq!(out_m.reward[i].to_bits(), out_f.reward[i].to_bits(), "env {i}");
-                assert_eq!(out_m.obs[9 * i..9 * i + 9], out_f.obs[9 * i..9 * i + 9]);
+                let d = full.obs_dim();
+                assert_eq!(out_m.obs[d * i..d * (i + 1)], out_f.obs[d * i..d * (i + 1)]);
             } else {
                 assert_eq!(masked.state(i).unwrap(), before[i], "inactive env {i} moved");
                 assert_eq!(out_m.reward[i], 12345.0, "inactive env {i}'s row was written");
@@ -185,7 +187,8 @@ fn a_masked_step_leaves_inactive_environments_and_their_rows_untouched() {
         .unwrap();
     twin.step(&actions(n, 99), out_t.buffers()).unwrap();
     for i in (0..n).filter(|&i| !active[i]) {
-        assert_eq!(out_m.obs[9 * i..9 * i + 9], out_t.obs[9 * i..9 * i + 9], "env {i}");
+        let d = twin.obs_dim();
+        assert_eq!(out_m.obs[d * i..d * (i + 1)], out_t.obs[d * i..d * (i + 1)], "env {i}");
     }
     assert!(masked
         .step_where(&actions(n, 0), Some(&[true; 3]), out_m.buffers())

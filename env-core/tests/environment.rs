@@ -172,7 +172,7 @@ fn domain_randomisation_draws_each_episode_within_its_ranges() {
     let shallower = out.depth.iter().filter(|&&z| z < 29.5).count();
     assert!(deeper > 5 && shallower > 5, "{deeper} deeper, {shallower} shallower");
     // A new episode draws again.
-    let mut obs = vec![0.0; n * 9];
+    let mut obs = vec![0.0; n * env.obs_dim()];
     env.reset(&vec![true; n], &vec![None; n], &mut obs).unwrap();
     let again: Vec<f64> = (0..n).map(|i| env.target_depth(i).unwrap()).collect();
     assert_ne!(targets, again);
@@ -235,9 +235,10 @@ fn reward_is_minus_the_sum_of_its_reported_terms() {
         assert!((o.reward_depth[0] - terms[0]).abs() < 1e-12);
         assert!((o.reward_energy[0] - terms[1]).abs() < 1e-12);
         assert!((o.reward_pitch[0] - terms[2]).abs() < 1e-12);
+        assert_eq!(o.reward_termination[0], 0.0, "no termination in this dive");
         assert_eq!(
             o.reward[0],
-            -(o.reward_depth[0] + o.reward_energy[0] + o.reward_pitch[0])
+            -(((o.reward_depth[0] + o.reward_energy[0]) + o.reward_pitch[0]) + o.reward_termination[0])
         );
         assert!((o.depth_error[0] - (o.depth[0] - 60.0)).abs() < 1e-12);
     }

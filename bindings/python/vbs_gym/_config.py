@@ -22,6 +22,7 @@ from ._core import OptionError, ParameterError, UnknownArgumentError
 from .render import RENDER_MODES  # noqa: F401  (the env metadata's render modes)
 
 OBS_MODES = ("sensors", "state")
+ACTION_MODES = ("flow", "ballast", "heave_trim")
 REWARD_WEIGHT_KEYS = ("depth", "energy", "pitch")
 ON_NON_FINITE = ("terminate", "raise")
 
@@ -161,6 +162,7 @@ def resolve(
     target_depth: Any = None,
     sensor_noise: Any = None,
     obs_mode: Any = None,
+    action_mode: Any = None,
     reward_weights: Any = None,
     render_mode: Any = None,
     max_episode_steps: Any = None,
@@ -208,6 +210,17 @@ def resolve(
         if obs_mode not in OBS_MODES:
             raise ParameterError(f"obs_mode must be one of {OBS_MODES}, got {obs_mode!r}")
         over.setdefault("observation", {})["mode"] = obs_mode
+
+    if action_mode is not None:
+        if action_mode not in ACTION_MODES:
+            close = difflib.get_close_matches(str(action_mode), ACTION_MODES, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ParameterError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}{hint}")
+        if action_mode == "heave_trim" and vehicle == "buoy":
+            raise ParameterError(
+                "action_mode='heave_trim' needs two tanks; the buoy has one (use 'flow' or 'ballast')"
+            )
+        over.setdefault("action", {})["mode"] = action_mode
 
     if reward_weights is not None:
         if not isinstance(reward_weights, Mapping):

@@ -93,6 +93,14 @@ class BatchEnv:
     def __deepcopy__(self, memo: Any) -> BatchEnv: ...
 
 def default_params(base: str = "auv") -> str: ...
+def step_cost_bounds(params_json: str | None = None, base: str = "auv") -> list[float]:
+    """The largest per-step value of each reward cost term, [depth, energy, pitch]."""
+    ...
+
+def termination_cost(params_json: str | None = None, base: str = "auv") -> float:
+    """The cost charged on the step that terminates an episode."""
+    ...
+
 def observation_scales(params_json: str | None = None, base: str = "auv") -> dict[str, float]:
     """Observation entry name -> the divisor the env applies to it (SI units), from the
     parameters over the defaults of ``base``."""

@@ -52,7 +52,7 @@ PAPER_R = tuple(_core.PAPER_R)
 #: Default process noise of the LQG (sigma per square-root second, state order).
 DEFAULT_PROCESS_NOISE = tuple(_core.DEFAULT_PROCESS_NOISE)
 
-_ENV_KWARGS = ("params", "target_depth", "sensor_noise", "obs_mode", "reward_weights", "max_episode_steps")
+_ENV_KWARGS = ("params", "target_depth", "sensor_noise", "obs_mode", "action_mode", "reward_weights", "max_episode_steps")
 
 __all__ = ["LQR", "LQG", "PID", "make", "PAPER_Q", "PAPER_R", "DEFAULT_PROCESS_NOISE", "lqr_design"]
 
@@ -132,6 +132,12 @@ class _Baseline:
             n = 1 if num_envs is None else num_envs
         if self.config.vehicle != "auv":
             raise OptionError(f"{self._name} controls the AUV (VBSHover), not the {self.config.vehicle!r}")
+        mode = self.config.params.get("action", {}).get("mode", "flow")
+        if mode != "flow":
+            raise OptionError(
+                f"{self._name} commands the pump flows: it needs action_mode='flow', got {mode!r} "
+                "(the set-point modes are for agents; the classical controllers have their own loops)"
+            )
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise OptionError(f"num_envs must be a positive int, got {n!r}")
         self._build(int(n))

@@ -24,6 +24,9 @@ _COMMON_ARGS = """\
       quantisation) on or off. Default: on.
     * ``obs_mode``: ``"sensors"`` (what the vehicle measures, the default) or ``"state"``
       (the true state, privileged).
+    * ``action_mode``: ``"flow"`` (a pump command per tank, the default), ``"ballast"`` (a
+      ballast set-point per tank, tracked by the core's ballast loop) or ``"heave_trim"``
+      (the AUV only: heave and trim set-points). See "Action Space".
     * ``reward_weights``: a dict with any of the keys ``depth``, ``energy``, ``pitch``.
     * ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"``.
     * ``max_episode_steps``: caps the episode length in steps (the core truncates at
@@ -369,6 +372,7 @@ class VBSHoverEnv(_VBSEnv):
         target_depth: float | tuple[float, float] | None = None,
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
+        action_mode: str | None = None,
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
@@ -381,6 +385,7 @@ class VBSHoverEnv(_VBSEnv):
                 target_depth=target_depth,
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
+                action_mode=action_mode,
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,
@@ -468,6 +473,7 @@ class VBSBuoyEnv(_VBSEnv):
         target_depth: float | tuple[float, float] | None = None,
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
+        action_mode: str | None = None,
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
@@ -481,6 +487,7 @@ class VBSBuoyEnv(_VBSEnv):
                 target_depth=target_depth,
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
+                action_mode=action_mode,
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,

@@ -141,11 +141,10 @@ pub(crate) fn fresh_lane(p: &Params, rng: &mut Stream) -> Lane {
     lane
 }
 
-/// The observation row from the readings (sensor mode) or from the lane's true state (state
-/// mode).
+/// What the observation shows: the readings (sensor mode) or the lane's true state (state mode).
 #[inline]
-pub(crate) fn write_obs(p: &Params, scales: &Scales, lane: &Lane, readings: &Readings, row: &mut [f32]) {
-    let readings = match p.observation.mode {
+pub(crate) fn observed(p: &Params, lane: &Lane, readings: &Readings) -> Readings {
+    match p.observation.mode {
         ObservationMode::Sensors => *readings,
         ObservationMode::State => Readings {
             depth: lane.depth,
@@ -155,10 +154,35 @@ pub(crate) fn write_obs(p: &Params, scales: &Scales, lane: &Lane, readings: &Rea
             ballast: [lane.ballast1, lane.ballast2],
             pump_flow: [lane.flow1, lane.flow2],
         },
-    };
+    }
+}
+
+/// The observation row from the readings (sensor mode) or from the lane's true state (state
+/// mode), with the lane's last action and depth-error integral.
+#[inline]
+pub(crate) fn write_obs(p: &Params, scales: &Scales, lane: &Lane, readings: &Readings, row: &mut [f32]) {
+    let readings = observed(p, lane, readings);
     let measured = Measured {
         depth_error: readings.depth - lane.target_depth,
         readings,
+        last_command: [lane.last_command1, lane.last_command2],
+        depth_error_integral: lane.depth_error_integral,
     };
     scales.scale_into(&measured, row);
+}
+
+/// After a step's readings: the ballast loop's readings and the depth-error integral, which
+/// accumulates the observed error over the control period while it is within the band (so the
+/// dive does not wind it up) and is clamped to the limit.
+#[inline]
+pub(crate) fn note_readings(p: &Params, lane: &mut Lane, readings: &Readings, integrate: bool) {
+    [lane.measured_ballast1, lane.measured_ballast2] = readings.ballast;
+    if integrate {
+        let o = &p.observation;
+        let e = observed(p, lane, readings).depth - lane.target_depth;
+        if e.abs() < o.integral_band {
+            let i = lane.depth_error_integral + e * p.timing.control_period;
+            lane.depth_error_integral = i.clamp(-o.integral_limit, o.integral_limit);
+        }
+    }
 }

@@ -5,13 +5,13 @@
 // Lane loops index several arrays in step so that they vectorise.
 #![allow(clippy::needless_range_loop)]
 
-use super::episode::{write_obs, EpisodeDraws};
+use super::episode::{note_readings, write_obs, EpisodeDraws};
 use super::output::{write_info, Dims, StepAccount, StepBuffers};
 use super::parallel::Chunk;
 use crate::layout::{Lane, BLOCK, BLOCK_LEN};
 use crate::model::{rk4_block_from, rk4_step_from, BlockConditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
 use crate::observation::Scales;
-use crate::params::Params;
+use crate::params::{ActionMode, Params};
 use crate::pump::{Pump, PumpState};
 use crate::sensors::{self, Readings, Truth};
 
@@ -24,6 +24,10 @@ pub(crate) struct Kernel<'p, D: Dynamics> {
     /// RK4 steps per control step.
     pub substeps: usize,
     pub dims: Dims,
+    /// The largest per-step cost of each reward term, [depth, energy, pitch].
+    pub cost_bounds: [f64; 3],
+    /// The cost of a terminating step.
+    pub termination_cost: f64,
 }
 
 impl<'p, D: Dynamics> Kernel<'p, D> {
@@ -38,7 +42,43 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
                 obs_dim: crate::observation::layout(params.vehicle).len(),
                 tanks: params.tanks(),
             },
+            cost_bounds: params.step_cost_bounds(),
+            termination_cost: params.termination_cost(),
         }
+    }
+
+    /// Environment `i`'s pump commands and its action clipped to [-1, 1] (docs/model.md
+    /// section 12). In flow mode the commands are the action. In the set-point modes the action
+    /// sets each tank's ballast target (a fraction of the capacity) and the ballast loop asks
+    /// for the flow that moves `ballast_gain` of the measured error in one control period, or
+    /// none within the dead band.
+    #[inline(always)]
+    fn pump_commands(&self, lane: &Lane, actions: &[f64], i: usize) -> ([f64; 2], [f64; 2]) {
+        let tanks = self.dims.tanks;
+        let mut action = [0.0; 2];
+        for t in 0..tanks {
+            action[t] = actions[i * tanks + t].clamp(-1.0, 1.0);
+        }
+        let a = &self.params.action;
+        let cap = self.params.vbs.tank_capacity;
+        let setpoints = match a.mode {
+            ActionMode::Flow => return (action, action),
+            ActionMode::Ballast => [action[0] * cap, action[1] * cap],
+            ActionMode::HeaveTrim => [
+                (action[0] + action[1]).clamp(-1.0, 1.0) * cap,
+                (action[0] - action[1]).clamp(-1.0, 1.0) * cap,
+            ],
+        };
+        let measured = [lane.measured_ballast1, lane.measured_ballast2];
+        let per_period = self.pump.max_flow * self.params.timing.control_period;
+        let mut cmd = [0.0; 2];
+        for t in 0..tanks {
+            let error = setpoints[t] - measured[t];
+            if error.abs() > a.ballast_deadband {
+                cmd[t] = (a.ballast_gain * error / per_period).clamp(-1.0, 1.0);
+            }
+        }
+        (cmd, action)
     }
 }
 
@@ -72,6 +112,8 @@ struct Advanced {
     energy: f64,
     start_state: State,
     start_pumps: [PumpState; 2],
+    /// The agent's action, clipped to [-1, 1].
+    action: [f64; 2],
 }
 
 /// One control step of the lanes of block `b` where `run` is set. The physics of all lanes
@@ -88,7 +130,6 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
         return;
     }
     let first = b * BLOCK;
-    let tanks = k.dims.tanks;
     let block = &mut chunk.data[b * BLOCK_LEN..(b + 1) * BLOCK_LEN];
     let p = k.params;
     let dt = p.timing.physics_step;
@@ -98,6 +139,7 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
     let mut s = [[0.0; LANES]; 6];
     let mut pumps = [[PumpState::default(); BLOCK]; 2];
     let mut cmd = [[0.0; BLOCK]; 2];
+    let mut action = [[0.0; 2]; BLOCK];
     let mut c = BlockConditions::default();
     let mut t0 = [0.0; BLOCK];
     let mut payload_mass = [0.0; BLOCK];
@@ -112,9 +154,9 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
             s[j][l] = state[j];
         }
         [pumps[0][l], pumps[1][l]] = ln.pumps();
-        for t in 0..tanks {
-            cmd[t][l] = chunk.actions[(first + l) * tanks + t].clamp(-1.0, 1.0);
-        }
+        let (commands, clipped) = k.pump_commands(&ln, chunk.actions, first + l);
+        [cmd[0][l], cmd[1][l]] = commands;
+        action[l] = clipped;
         let draws = EpisodeDraws::of(&ln);
         c.set_lane(l, &draws.conditions);
         t0[l] = ln.steps * p.timing.control_period;
@@ -198,6 +240,7 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
             energy: energy[l],
             start_state: std::array::from_fn(|j| start_state[j][l]),
             start_pumps: [start_pumps[0][l], start_pumps[1][l]],
+            action: action[l],
         };
         finish_and_write(
             k,
@@ -219,7 +262,6 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
 #[inline(always)]
 fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l: usize) {
     let i = b * BLOCK + l;
-    let tanks = k.dims.tanks;
     let block = &mut chunk.data[b * BLOCK_LEN..(b + 1) * BLOCK_LEN];
     let p = k.params;
     let dt = p.timing.physics_step;
@@ -228,10 +270,7 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l:
     let mut ln = Lane::load(block, l);
     let mut s = ln.plant_state();
     let mut pumps = ln.pumps();
-    let mut cmd = [0.0; 2];
-    for t in 0..tanks {
-        cmd[t] = chunk.actions[i * tanks + t].clamp(-1.0, 1.0);
-    }
+    let (cmd, action) = k.pump_commands(&ln, chunk.actions, i);
     let draws = EpisodeDraws::of(&ln);
     let mut c = draws.conditions;
     let t0 = ln.steps * p.timing.control_period;
@@ -261,6 +300,7 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l:
         energy,
         start_state,
         start_pumps,
+        action,
     };
     finish_and_write(k, &mut ln, &normals, advanced, &mut chunk.out, i);
     ln.store(block, l);
@@ -319,6 +359,7 @@ fn finish_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, normals: &[f64; 
     lane.set_plant_state(&s);
     lane.set_pumps(&pumps);
     lane.energy_total += energy;
+    [lane.last_command1, lane.last_command2] = a.action;
 
     let truth = Truth {
         depth: s[Z],
@@ -330,20 +371,27 @@ fn finish_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, normals: &[f64; 
     };
     let draws = EpisodeDraws::of(lane);
     let readings = sensors::read_with(normals, &p.sensors, draws.noise_scale, &draws.biases, &truth);
+    note_readings(p, lane, &readings, true);
+    let terminated = fault || s[Z] >= p.episode.crush_depth || s[THETA].abs() >= p.episode.pitch_limit;
     let rw = &p.reward;
+    let b = &k.cost_bounds;
+    // Each term at most its bound, so that the termination cost outweighs any survivor's
+    // episode (docs/model.md section 12); with the defaults the bounds never bind before the
+    // terminating step.
     let terms = [
-        rw.depth_weight * (s[Z] - lane.target_depth).abs() / rw.depth_scale,
-        rw.energy_weight * energy / rw.energy_scale,
-        rw.pitch_weight * s[THETA].abs() / rw.pitch_scale,
+        (rw.depth_weight * (s[Z] - lane.target_depth).abs() / rw.depth_scale).min(b[0]),
+        (rw.energy_weight * energy / rw.energy_scale).min(b[1]),
+        (rw.pitch_weight * s[THETA].abs() / rw.pitch_scale).min(b[2]),
+        if terminated { k.termination_cost } else { 0.0 },
     ];
     Row {
         readings,
-        reward: -(terms[0] + terms[1] + terms[2]),
+        reward: -(((terms[0] + terms[1]) + terms[2]) + terms[3]),
         account: StepAccount {
             energy,
             reward_terms: terms,
         },
-        terminated: fault || s[Z] >= p.episode.crush_depth,
+        terminated,
         truncated: lane.time >= p.episode.max_time - 1e-9,
     }
 }

@@ -27,7 +27,7 @@ use crate::params::{Params, Vehicle};
 use crate::pump::Pump;
 use crate::rng::{self, Stream};
 use crate::sensors::{self, Truth};
-use episode::{fresh_lane, write_obs, EpisodeDraws};
+use episode::{fresh_lane, note_readings, write_obs, EpisodeDraws};
 use kernel::Kernel;
 use output::{write_info, StepAccount};
 use parallel::Chunk;
@@ -380,6 +380,7 @@ impl BatchEnv {
                 &draws.biases,
                 &Truth::default(),
             );
+            note_readings(&self.params, &mut lane, &readings, false);
             write_obs(
                 &self.params,
                 &scales,

@@ -158,10 +158,12 @@ step_outputs! {
         step_energy: Env;
         /// True depth minus target depth (m).
         depth_error: Env;
-        /// The reward's three terms (each >= 0; reward = -(sum)).
+        /// The reward's four terms (each >= 0; reward = -(sum)): depth, energy, pitch and, on
+        /// the step that terminates the episode, the termination cost.
         reward_depth: Env;
         reward_energy: Env;
         reward_pitch: Env;
+        reward_termination: Env;
         /// Payload mass released so far in the episode (kg; 0 before the release or with no
         /// payload), so that a trace can mark the event.
         payload_released: Env;
@@ -176,8 +178,8 @@ pub const PER_TANK_KEYS: [&str; 2] = ["ballast", "pump_flow"];
 pub(crate) struct StepAccount {
     /// Pump energy of the step (J).
     pub energy: f64,
-    /// The reward's three terms.
-    pub reward_terms: [f64; 3],
+    /// The reward's four terms (depth, energy, pitch, termination).
+    pub reward_terms: [f64; 4],
 }
 
 /// Write environment i's info row from its lane (the true state after the step, or after a
@@ -199,6 +201,7 @@ pub(crate) fn write_info(out: &mut StepBuffers<'_>, i: usize, tanks: usize, ln: 
     out.reward_depth[i] = account.reward_terms[0];
     out.reward_energy[i] = account.reward_terms[1];
     out.reward_pitch[i] = account.reward_terms[2];
+    out.reward_termination[i] = account.reward_terms[3];
     out.payload_released[i] = EpisodeDraws::released_mass(ln.payload_mass, ln.payload_time, ln.time);
 }
 

@@ -289,8 +289,10 @@ def evaluate(
     t0 = time.perf_counter()
     try:
         for s in scen:
-            kw = scenario_kwargs(s, env_kwargs)
             for name, (_, factory) in zip(names, specs):
+                # The environments this policy needs (a trained policy's action mode) over the
+                # scenario's.
+                kw = {**scenario_kwargs(s, env_kwargs), **getattr(factory, "env_kwargs", {})}
                 bar.describe(f"{name} / {s}")
                 t1 = time.perf_counter()
                 per_ep, tr = run_policy(factory, kw, episodes, seed, max_episode_steps, bar)

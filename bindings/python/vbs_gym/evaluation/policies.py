@@ -8,6 +8,13 @@ Stable-Baselines3 ``.zip``
 (``"model.zip@stats.pkl"`` with VecNormalize statistics), a torch module file (``.pt``/``.pth``),
 an importable ``"module:function"``, or a Python callable; :func:`policy_factory` turns it into
 a display name and a factory that makes the policy for a vector env.
+
+A trained policy may need environments other than the scenario's defaults: one trained with
+``action_mode="heave_trim"`` commands set-points, not pump flows. Its factory then carries
+``env_kwargs`` (read from the SB3 zip's ``vbs_env_kwargs`` or the torch module's attribute of
+that name, which the trainers save), and the evaluation builds that policy's environments with
+them. A model trained on a shorter observation (the nine entries before the learning entries
+were appended) reads the first entries of the row, which are the same quantities.
 """
 
 from __future__ import annotations
@@ -90,9 +97,33 @@ def _baseline_factory(kind: str, kwargs: dict[str, Any] | None = None, name: str
     return make
 
 
+def _with_env_kwargs(make: Callable[[Any], BatchPolicy], env_kwargs: Any) -> Callable[[Any], BatchPolicy]:
+    """Attach the environment keywords a policy needs (validated as a dict of known keys)."""
+    kw = dict(env_kwargs or {})
+    unknown = set(kw) - {"action_mode"}
+    if unknown:
+        raise OptionError(f"a policy file names unknown environment keywords {sorted(unknown)}")
+    make.env_kwargs = kw  # type: ignore[attr-defined]
+    return make
+
+
+def _prefix(obs: np.ndarray, n: int) -> np.ndarray:
+    """The first ``n`` entries of each row (a model trained on the shorter observation)."""
+    if obs.shape[1] < n:
+        raise OptionError(f"the policy expects {n} observation entries, the environment gives {obs.shape[1]}")
+    return obs[:, :n]
+
+
 def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], BatchPolicy]:
     import pickle
     import zipfile
+
+    env_kwargs = None
+    try:
+        with zipfile.ZipFile(path) as z:
+            env_kwargs = json.loads(z.read("data").decode()).get("vbs_env_kwargs")
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        pass
 
     def load_model():
         import stable_baselines3 as sb3
@@ -124,9 +155,10 @@ def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], BatchPo
     def make(envs: Any) -> BatchPolicy:
         model = load_model()
         rms = getattr(stats, "obs_rms", None) if stats is not None and getattr(stats, "norm_obs", True) else None
+        n_obs = int(np.prod(model.observation_space.shape))
 
         def act(obs: np.ndarray) -> np.ndarray:
-            x = obs.astype(np.float32)
+            x = _prefix(obs, n_obs).astype(np.float32)
             if rms is not None:
                 x = np.clip(
                     (x - rms.mean) / np.sqrt(rms.var + getattr(stats, "epsilon", 1e-8)),
@@ -138,30 +170,37 @@ def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], BatchPo
 
         return BatchPolicy(os.path.basename(path), act)
 
-    return make
+    return _with_env_kwargs(make, env_kwargs)
+
+
+def _load_torch(path: str) -> Any:
+    import warnings
+    import zipfile
+
+    import torch
+
+    # A TorchScript archive (torch.jit.save; the RLlib export) holds a "constants.pkl";
+    # anything else is a pickled module (torch.save; the torchrl trainer's policy.pt).
+    scripted = zipfile.is_zipfile(path) and any(n.endswith("/constants.pkl") for n in zipfile.ZipFile(path).namelist())
+    if scripted:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)
+            module = torch.jit.load(path, map_location="cpu")
+    else:
+        module = torch.load(path, map_location="cpu", weights_only=False)
+    if hasattr(module, "eval"):
+        module.eval()
+    return module
 
 
 def _torch_factory(path: str) -> Callable[[Any], BatchPolicy]:
+    first = _load_torch(path)
+    env_kwargs = getattr(first, "vbs_env_kwargs", None)
+
     def make(envs: Any) -> BatchPolicy:
         import torch
 
-        import warnings
-
-        import zipfile
-
-        # A TorchScript archive (torch.jit.save; the RLlib export) holds a "constants.pkl";
-        # anything else is a pickled module (torch.save; the torchrl trainer's policy.pt).
-        scripted = zipfile.is_zipfile(path) and any(
-            n.endswith("/constants.pkl") for n in zipfile.ZipFile(path).namelist()
-        )
-        if scripted:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", FutureWarning)
-                module = torch.jit.load(path, map_location="cpu")
-        else:
-            module = torch.load(path, map_location="cpu", weights_only=False)
-        if hasattr(module, "eval"):
-            module.eval()
+        module = _load_torch(path)
         in_keys = getattr(module, "in_keys", None)
 
         def act(obs: np.ndarray) -> np.ndarray:
@@ -181,7 +220,7 @@ def _torch_factory(path: str) -> Callable[[Any], BatchPolicy]:
 
         return BatchPolicy(os.path.basename(path), act)
 
-    return make
+    return _with_env_kwargs(make, env_kwargs)
 
 
 def _callable_factory(fn: Any, name: str) -> Callable[[Any], BatchPolicy]:

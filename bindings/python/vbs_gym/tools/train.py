@@ -172,7 +172,25 @@ def _normalize_kwargs(v: Any, gamma: float) -> dict[str, Any] | None:
 # Evaluation callback
 
 
-def _make_eval_callback(out: str, freq: int, episodes: int, scenarios: Sequence[str], verbose: int):
+#: The environment keywords a trained policy depends on (its action's meaning): saved in the
+#: model (``vbs_env_kwargs``) so that ``vbs-gym eval`` builds the environments it needs.
+POLICY_ENV_KEYS = ("action_mode",)
+
+
+def policy_env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The part of the training environments' keywords that a policy needs at evaluation."""
+    return {k: env_kwargs[k] for k in POLICY_ENV_KEYS if env_kwargs.get(k) is not None}
+
+
+def save_model(model: Any, path: str) -> None:
+    """``model.save`` keeping ``vbs_env_kwargs`` in the zip's data."""
+    extra = ["vbs_env_kwargs"] if hasattr(model, "vbs_env_kwargs") else None
+    model.save(path, include=extra)
+
+
+def _make_eval_callback(
+    out: str, freq: int, episodes: int, scenarios: Sequence[str], verbose: int, env_kwargs: Mapping[str, Any]
+):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class SuiteEvalCallback(BaseCallback):
@@ -185,6 +203,7 @@ def _make_eval_callback(out: str, freq: int, episodes: int, scenarios: Sequence[
             super().__init__(verbose)
             self.best = -np.inf
             self.next_at = freq
+            self.started = time.perf_counter()
 
         def _policy(self):
             model = self.model
@@ -213,7 +232,9 @@ def _make_eval_callback(out: str, freq: int, episodes: int, scenarios: Sequence[
 
             act, norm = self._policy()
             t0 = time.perf_counter()
-            res = evaluate([act], list(scenarios), episodes=episodes, seed=10_000, progress=False)
+            res = evaluate(
+                [act], list(scenarios), episodes=episodes, seed=10_000, progress=False, env_kwargs=dict(env_kwargs)
+            )
             score = float(np.mean([r["mean_return"] if r["mean_return"] is not None else -1e9 for r in res.rows]))
             line: dict[str, Any] = {"timesteps": int(self.num_timesteps), "score": score}
             for r in res.rows:
@@ -223,13 +244,14 @@ def _make_eval_callback(out: str, freq: int, episodes: int, scenarios: Sequence[
                         line[f"{r['scenario']}/{m}"] = r[m]
             self.logger.record("eval/score", score)
             line["eval_s"] = round(time.perf_counter() - t0, 2)
+            line["wall_s"] = round(time.perf_counter() - self.started, 1)
             with open(os.path.join(out, "eval.jsonl"), "a", encoding="utf-8") as f:
                 f.write(json.dumps(line) + "\n")
             if score > self.best:
                 self.best = score
                 best = os.path.join(out, "best")
                 os.makedirs(best, exist_ok=True)
-                self.model.save(os.path.join(best, "model.zip"))
+                save_model(self.model, os.path.join(best, "model.zip"))
                 if norm is not None:
                     norm.save(os.path.join(best, "vecnormalize.pkl"))
                 with open(os.path.join(best, "eval.json"), "w", encoding="utf-8") as f:
@@ -353,6 +375,7 @@ def train(
         **kwargs,
     )
 
+    model.vbs_env_kwargs = policy_env_kwargs(env_kwargs)
     if init_from is not None:
         model.set_parameters(os.fspath(init_from), exact_match=True, device="cpu")
 
@@ -370,7 +393,9 @@ def train(
     ef = int(float(eval_freq if eval_freq is not None else hp.get("eval_freq", 0) or 0))
     if ef:
         scen = list(hp.get("eval_scenarios") or ["nominal"])
-        callbacks.append(_make_eval_callback(out, ef, int(hp.get("eval_episodes", 8)), scen, verbose))
+        callbacks.append(
+            _make_eval_callback(out, ef, int(hp.get("eval_episodes", 8)), scen, verbose, policy_env_kwargs(env_kwargs))
+        )
 
     # SB3 collects whole rollouts (PPO: n_steps per environment; SAC: train_freq steps of the
     # batch) and stops at the first one that reaches the total: ask for that many, so that the
@@ -380,7 +405,7 @@ def train(
     model.learn(total, callback=CallbackList(callbacks), progress_bar=progress, tb_log_name=algo)
     wall = time.perf_counter() - t0
     model_path = os.path.join(out, "model.zip")
-    model.save(model_path)
+    save_model(model, model_path)
     stats_path = None
     if norm_kw is not None:
         stats_path = os.path.join(out, "vecnormalize.pkl")

@@ -42,7 +42,7 @@ from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from .train import default_config, load_config
+from .train import default_config, load_config, policy_env_kwargs
 
 
 def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int):
@@ -88,7 +88,7 @@ def deterministic_policy(actor_net: nn.Module) -> TensorDictSequential:
     )
 
 
-def evaluate_policy(actor_net, scenarios, episodes):
+def evaluate_policy(actor_net, scenarios, episodes, env_kwargs=None):
     from ..evaluation import evaluate
 
     pol = deterministic_policy(actor_net)
@@ -100,7 +100,8 @@ def evaluate_policy(actor_net, scenarios, episodes):
             td = TensorDict({"observation": torch.as_tensor(obs, dtype=torch.float32)}, batch_size=[obs.shape[0]])
             return pol(td)["action"].numpy()
 
-    return evaluate([act], list(scenarios), episodes=episodes, seed=10_000, progress=False)
+    return evaluate([act], list(scenarios), episodes=episodes, seed=10_000, progress=False,
+                    env_kwargs=dict(env_kwargs or {}))
 
 
 def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1, progress=False, n_envs=None,
@@ -116,7 +117,9 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     fpb = max(n, fpb - fpb % n)  # whole steps of the batch
     total = max(fpb, total)
     os.makedirs(out, exist_ok=True)
-    env = make_env(n, hp.get("env_kwargs") or {}, float(hp.get("reward_scale", 1.0)), seed)
+    env_kwargs = dict(hp.get("env_kwargs") or {})
+    policy_env = policy_env_kwargs(env_kwargs)
+    env = make_env(n, env_kwargs, float(hp.get("reward_scale", 1.0)), seed)
     actor_net, actor, critic = make_modules(env, hp.get("hidden", [64, 64]))
     actor(env.reset())  # initialise lazy shapes
     critic(env.reset())
@@ -187,15 +190,17 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
             bar.set_postfix(reward=f"{reward:.3f}")
         if ef and frames >= next_eval:
             next_eval += ef
-            res = evaluate_policy(actor_net, hp.get("eval_scenarios") or ["nominal"], int(hp.get("eval_episodes", 8)))
-            line = {"timesteps": frames}
+            res = evaluate_policy(actor_net, hp.get("eval_scenarios") or ["nominal"], int(hp.get("eval_episodes", 8)),
+                                  policy_env)
+            line = {"timesteps": frames, "wall_s": round(time.perf_counter() - t0, 1)}
             for r in res.rows:
-                for m in ("depth_rmse_m", "energy_wh", "mean_return"):
+                for m in ("depth_rmse_m", "energy_wh", "success_rate", "mean_return"):
                     line[f"{r['scenario']}/{m}"] = r[m]
                     if writer is not None and r[m] is not None:
                         writer.add_scalar(f"eval/{r['scenario']}/{m}", r[m], frames)
             with open(os.path.join(out, "eval.jsonl"), "a", encoding="utf-8") as f:
                 f.write(json.dumps(line) + "\n")
+            print(f"[eval] {frames} steps: {line}", file=sys.stderr, flush=True)
     wall = time.perf_counter() - t0
     collector.shutdown()
     if bar is not None:
@@ -203,7 +208,10 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     if writer is not None:
         writer.close()
     policy_path = os.path.join(out, "policy.pt")
-    torch.save(deterministic_policy(actor_net), policy_path)
+    policy = deterministic_policy(actor_net)
+    # What the policy needs of the environments (its action mode), for `vbs-gym eval`.
+    policy.vbs_env_kwargs = policy_env
+    torch.save(policy, policy_path)
     torch.save({"actor": actor.state_dict(), "critic": critic.state_dict(), "optim": optim.state_dict()},
                os.path.join(out, "checkpoint.pt"))
     run = {"algo": "torchrl-ppo", "config": config, "seed": seed, "timesteps": frames, "n_envs": n,

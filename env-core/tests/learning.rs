@@ -1,0 +1,302 @@
+//! The reward, observation and action definitions for learning (docs/model.md section 12):
+//! termination never pays, the learning entries of the observation, and the ballast loop.
+
+mod common;
+use common::{quiet_auv, One};
+use env_core::params::{ActionMode, ObservationMode};
+use env_core::rng::{stream, uniform, Stream};
+use env_core::{BatchEnv, Params, StepOutput};
+
+/// One episode's rewards and how it ended.
+struct Episode {
+    rewards: Vec<f64>,
+    terminated: bool,
+}
+
+/// Run `n` episodes of `p` to their end under random piecewise-constant commands (each
+/// environment holds a level for a random number of steps, around its own random bias), with
+/// random targets. A third of the environments command both tanks alike and mostly expel (they
+/// mostly survive, near the surface), a third command both alike and mostly flood (they sink
+/// or hover), a third command the tanks independently (they pitch over or wander).
+fn random_episodes(p: Params, n: usize, seed: u64) -> Vec<Episode> {
+    let mut env = BatchEnv::new(p.clone(), n, seed).unwrap();
+    let mut rng: Stream = stream(seed ^ 0x5eed);
+    let crush = p.episode.crush_depth;
+    let targets: Vec<Option<f64>> = (0..n).map(|_| Some(crush * (0.05 + 0.6 * uniform(&mut rng)))).collect();
+    let mut obs = vec![0.0; n * env.obs_dim()];
+    env.reset_to(&vec![true; n], &vec![None; n], Some(&targets), &mut obs)
+        .unwrap();
+    let tanks = env.tanks();
+    let bias: Vec<[f64; 2]> = (0..n)
+        .map(|_| [uniform(&mut rng) * 2.0 - 1.0, uniform(&mut rng) * 2.0 - 1.0])
+        .collect();
+    let mut level = vec![[0.0; 2]; n];
+    let mut hold = vec![0usize; n];
+    let mut episodes: Vec<Episode> = (0..n)
+        .map(|_| Episode {
+            rewards: vec![],
+            terminated: false,
+        })
+        .collect();
+    let mut running = vec![true; n];
+    let mut out = StepOutput::new(&env);
+    let mut actions = vec![0.0; n * tanks];
+    while running.iter().any(|&r| r) {
+        for i in 0..n {
+            if hold[i] == 0 {
+                hold[i] = 5 + (uniform(&mut rng) * 100.0) as usize;
+                let u = uniform(&mut rng);
+                match i % 3 {
+                    0 => level[i] = [-1.0 + 1.1 * u; 2],
+                    1 => level[i] = [-0.3 + 1.3 * u; 2],
+                    _ => {
+                        for t in 0..2 {
+                            let x = bias[i][t] + 1.5 * (uniform(&mut rng) * 2.0 - 1.0);
+                            level[i][t] = x.clamp(-1.0, 1.0);
+                        }
+                    }
+                }
+            }
+            hold[i] -= 1;
+            for t in 0..tanks {
+                actions[i * tanks + t] = level[i][t];
+            }
+        }
+        env.step_where(&actions, Some(&running), out.buffers()).unwrap();
+        for i in 0..n {
+            if !running[i] {
+                continue;
+            }
+            episodes[i].rewards.push(out.reward[i]);
+            if out.terminated[i] || out.truncated[i] {
+                episodes[i].terminated = out.terminated[i];
+                running[i] = false;
+            }
+        }
+    }
+    episodes
+}
+
+/// Discounted return from step `t` on.
+fn return_from(rewards: &[f64], t: usize, gamma: f64) -> f64 {
+    rewards[t.min(rewards.len())..]
+        .iter()
+        .rev()
+        .fold(0.0, |g, r| r + gamma * g)
+}
+
+fn check_termination_never_pays(p: Params, n: usize, seed: u64) {
+    let episodes = random_episodes(p.clone(), n, seed);
+    let (ended, survived): (Vec<_>, Vec<_>) = episodes.iter().partition(|e| e.terminated);
+    assert!(
+        ended.len() >= 3 && survived.len() >= 3,
+        "the sample needs both kinds: {} terminated, {} survived",
+        ended.len(),
+        survived.len()
+    );
+    let horizon = p.horizon_steps() as usize;
+    assert!(survived.iter().all(|e| e.rewards.len() == horizon));
+    // Every per-step cost within its bound on surviving steps.
+    let bound: f64 = p.step_cost_bounds().iter().sum();
+    for e in &episodes {
+        let steps = if e.terminated {
+            e.rewards.len() - 1
+        } else {
+            e.rewards.len()
+        };
+        assert!(e.rewards[..steps].iter().all(|&r| -r <= bound && r <= 0.0));
+    }
+    // Undiscounted: the best terminated episode returns less than the worst survivor.
+    let best_ended = ended
+        .iter()
+        .map(|e| return_from(&e.rewards, 0, 1.0))
+        .fold(f64::MIN, f64::max);
+    let worst_survivor = survived
+        .iter()
+        .map(|e| return_from(&e.rewards, 0, 1.0))
+        .fold(f64::MAX, f64::min);
+    assert!(best_ended < worst_survivor, "{best_ended} >= {worst_survivor}");
+    // Discounted, for every gamma a user may train with: at the step an episode terminates, what
+    // it gets from there on is less than what any surviving episode gets from that step on.
+    for gamma in [0.9, 0.99, 0.995, 0.999, 1.0] {
+        for e in &ended {
+            let t = e.rewards.len() - 1;
+            let ending = return_from(&e.rewards, t, gamma);
+            for s in &survived {
+                let going_on = return_from(&s.rewards, t, gamma);
+                assert!(ending < going_on, "gamma {gamma}, step {t}: {ending} >= {going_on}");
+            }
+        }
+    }
+}
+
+#[test]
+fn termination_never_pays_on_the_auv_with_noise() {
+    check_termination_never_pays(Params::auv(), 48, 11);
+}
+
+#[test]
+fn termination_never_pays_with_randomisation_and_disturbances() {
+    let mut p = Params::auv();
+    p.randomization.enabled = true;
+    p.water.pycnocline.enabled = true;
+    p.water.current.enabled = true;
+    p.water.payload.enabled = true;
+    p.episode.max_time = 400.0;
+    check_termination_never_pays(p, 48, 12);
+}
+
+#[test]
+fn termination_never_pays_on_the_buoy_at_sea() {
+    check_termination_never_pays(Params::buoy_sea(), 32, 13);
+}
+
+#[test]
+fn the_termination_cost_is_the_horizon_plus_one_at_the_largest_step_cost() {
+    let p = Params::auv();
+    let [depth, energy, pitch] = p.step_cost_bounds();
+    // By hand: 100 m / 10 m; two pumps at 10 W + 6.5e5 Pa x (5/60) kg/s / (1025 x 0.5) over 1 s,
+    // x 0.1 / 100 J; 30 deg / 10 deg x 0.1.
+    assert!((depth - 10.0).abs() < 1e-12);
+    let power = 10.0 + 6.5e5 * (5.0 / 60.0) / (1025.0 * 0.5);
+    assert!((energy - 0.1 * 2.0 * power / 100.0).abs() < 1e-12, "{energy}");
+    assert!((pitch - 0.3).abs() < 1e-12);
+    assert_eq!(p.horizon_steps(), 1200);
+    assert!((p.termination_cost() - 1201.0 * (depth + energy + pitch)).abs() < 1e-9);
+    let mut q = p.clone();
+    q.reward.termination_cost = Some(50.0);
+    assert_eq!(q.termination_cost(), 50.0);
+}
+
+#[test]
+fn pitching_past_the_limit_ends_the_episode_with_the_termination_cost() {
+    let p = quiet_auv();
+    let cost = p.termination_cost();
+    let limit = p.episode.pitch_limit;
+    let mut one = One::new(p);
+    // Flood the forward tank, empty the aft one: the vehicle pitches over.
+    for _ in 0..600 {
+        one.step(&[1.0, -1.0]);
+        if one.out.terminated[0] {
+            break;
+        }
+    }
+    assert!(one.out.terminated[0], "pitch {} rad", one.out.pitch[0]);
+    assert!(one.out.pitch[0].abs() >= limit && one.depth() < 100.0);
+    assert_eq!(one.out.reward_termination[0], cost);
+    assert!(one.out.reward[0] <= -cost);
+}
+
+#[test]
+fn the_learning_entries_match_hand_computed_values() {
+    let mut p = quiet_auv();
+    p.observation.mode = ObservationMode::Sensors;
+    let o = p.observation.clone();
+    let target = 3.0;
+    let mut env = BatchEnv::new(p.clone(), 1, 0).unwrap();
+    let mut obs = vec![0.0; env.obs_dim()];
+    env.reset_to(&[true], &[None], Some(&[Some(target)]), &mut obs).unwrap();
+    assert_eq!(obs.len(), 14);
+    assert_eq!(obs[9], (-target / o.depth_error_fine_scale).tanh() as f32);
+    assert_eq!(obs[11..14], [0.0, 0.0, 0.0]);
+    let mut out = StepOutput::new(&env);
+    let mut integral = 0.0;
+    for k in 0..200 {
+        let a = if k < 100 { [0.9, 1.7] } else { [-0.3, -0.35] };
+        env.step(&a, out.buffers()).unwrap();
+        let e = out.depth_error[0];
+        if e.abs() < o.integral_band {
+            integral = (integral + e * p.timing.control_period).clamp(-o.integral_limit, o.integral_limit);
+        }
+        let row = &out.obs;
+        assert_eq!(row[0], (e / o.depth_error_scale).clamp(-1.0, 1.0) as f32, "step {k}");
+        assert_eq!(row[9], (e / o.depth_error_fine_scale).tanh() as f32);
+        assert_eq!(
+            row[10],
+            (out.heave_velocity[0] / o.heave_velocity_fine_scale).tanh() as f32
+        );
+        assert_eq!(row[11], a[0].clamp(-1.0, 1.0) as f32);
+        assert_eq!(row[12], a[1].clamp(-1.0, 1.0) as f32);
+        assert!((row[13] as f64 - integral / o.integral_limit).abs() < 1e-6, "step {k}");
+    }
+    assert!(integral != 0.0, "the test must pass through the band");
+}
+
+/// A quiet vehicle held at depth by `mode` set-points; returns per-step true ballast and flows.
+fn ballast_run(mut p: Params, mode: ActionMode, action: [f64; 2], steps: usize) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    p.action.mode = mode;
+    p.episode.max_time = 1e4;
+    let mut one = One::new(p);
+    // Pin the vehicle at 30 m and level, so that only the tanks move (the loop sees the same
+    // head all the time).
+    let (mut ballast, mut flow) = (vec![], vec![]);
+    for _ in 0..steps {
+        let s = one.env.state(0).unwrap();
+        one.env.set_state(0, [0.0, 0.0, 0.0, 30.0, s[4], s[5]]).unwrap();
+        one.step(&action);
+        ballast.push([one.out.ballast[0], one.out.ballast[1]]);
+        flow.push([one.out.pump_flow[0], one.out.pump_flow[1]]);
+    }
+    (ballast, flow)
+}
+
+#[test]
+fn the_ballast_loop_tracks_its_set_points_within_the_dead_band() {
+    let p = quiet_auv();
+    let cap = p.vbs.tank_capacity;
+    let band = p.action.ballast_deadband;
+    let (ballast, _) = ballast_run(p.clone(), ActionMode::Ballast, [0.6, -0.2], 120);
+    let last = ballast.last().unwrap();
+    assert!((last[0] - 0.6 * cap).abs() <= band + 1e-9, "{last:?}");
+    assert!((last[1] + 0.2 * cap).abs() <= band + 1e-9, "{last:?}");
+    // 1.5 kg at 5 kg/min is 18 s; with the valve delay and the slew, within 25 s.
+    assert!((ballast[24][0] - 0.6 * cap).abs() <= band + 1e-9, "{:?}", ballast[24]);
+    // Heave and trim: tank 1 tracks h + t, tank 2 h - t.
+    let (ballast, _) = ballast_run(p.clone(), ActionMode::HeaveTrim, [0.3, 0.2], 120);
+    let last = ballast.last().unwrap();
+    assert!((last[0] - 0.5 * cap).abs() <= band + 1e-9, "{last:?}");
+    assert!((last[1] - 0.1 * cap).abs() <= band + 1e-9, "{last:?}");
+}
+
+#[test]
+fn the_ballast_loop_respects_the_tank_and_pump_limits() {
+    let p = quiet_auv();
+    let cap = p.vbs.tank_capacity;
+    let (ballast, flow) = ballast_run(p.clone(), ActionMode::HeaveTrim, [0.0, 1.0], 120);
+    for (b, f) in ballast.iter().zip(&flow) {
+        assert!(b[0] <= cap + 1e-12 && b[1] >= -cap - 1e-12, "{b:?}");
+        assert!(f[0].abs() <= p.vbs.max_flow + 1e-12 && f[1].abs() <= p.vbs.max_flow + 1e-12);
+    }
+    let last = ballast.last().unwrap();
+    assert!((last[0] - cap).abs() < 1e-9 && (last[1] + cap).abs() < 1e-9, "{last:?}");
+}
+
+#[test]
+fn the_ballast_loop_does_not_chatter_on_sensor_noise() {
+    // Noise on: once settled, the pumps stay off on almost every step, with few reversals.
+    let p = Params::auv();
+    let (_, flow) = ballast_run(p.clone(), ActionMode::Ballast, [0.3, 0.3], 600);
+    let settled = &flow[100..];
+    let running = settled.iter().filter(|f| f[0] != 0.0 || f[1] != 0.0).count();
+    assert!(
+        running * 20 < settled.len(),
+        "pumps ran on {running} of {} settled steps",
+        settled.len()
+    );
+    // Without the dead band the same loop chases the noise.
+    let mut q = p.clone();
+    q.action.ballast_deadband = 0.0;
+    let (_, flow) = ballast_run(q, ActionMode::Ballast, [0.3, 0.3], 600);
+    let chasing = flow[100..].iter().filter(|f| f[0] != 0.0 || f[1] != 0.0).count();
+    assert!(chasing > 4 * running.max(1), "{chasing} vs {running}");
+}
+
+#[test]
+fn heave_trim_needs_two_tanks() {
+    let mut p = Params::buoy();
+    p.action.mode = ActionMode::HeaveTrim;
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("action.mode") && e.contains("two tanks"), "{e}");
+    p.action.mode = ActionMode::Ballast;
+    p.validate().unwrap();
+}

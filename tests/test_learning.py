@@ -1,0 +1,243 @@
+"""What makes VBSHover learnable as shipped (docs/model.md section 12): the termination cost in
+the reward and its info term, the learning entries of the observation, the set-point action
+modes, the pitch limit, and the evaluation of a policy that needs its own action mode."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import vbs_gym
+from vbs_gym import _core
+from vbs_gym.baselines import LQR
+
+ROOT = Path(__file__).resolve().parents[1]
+AGENTS = ROOT / "agents"
+VBS_GYM = [sys.executable, "-m", "vbs_gym"]
+
+
+def _discounted(rewards, gamma):
+    g = 0.0
+    for r in reversed(rewards):
+        g = r + gamma * g
+    return g
+
+
+def _lqr_episode(crash_after: int | None, seed: int = 3):
+    """The paper's LQR on the default env; from step `crash_after` on, full flooding instead."""
+    env = gym.make("VBSHover-v0")
+    pol = LQR(env)
+    obs, _ = env.reset(seed=seed)
+    pol.reset()
+    rewards, terminated, terms = [], False, []
+    while True:
+        a = pol(obs)
+        if crash_after is not None and len(rewards) >= crash_after:
+            a = np.ones(2, np.float32)
+        obs, r, terminated, truncated, info = env.step(a)
+        rewards.append(r)
+        terms.append(info["reward_termination"])
+        if terminated or truncated:
+            return rewards, terminated, terms
+
+
+def test_lqr_then_crash_is_worse_than_the_lqr_for_every_gamma():
+    """The motivating case: with the first design, "LQR until 400 s, then sink" was worth more
+    than the LQR at gamma 0.99. Now the crash costs more, undiscounted and at 0.99 and 0.999."""
+    lqr, lqr_term, lqr_terms = _lqr_episode(None)
+    crash, crash_term, crash_terms = _lqr_episode(400)
+    assert not lqr_term and crash_term
+    assert max(lqr_terms) == 0.0
+    cost = _core.termination_cost(None, "auv")
+    assert crash_terms[-1] == cost and sum(crash_terms) == cost
+    assert cost == pytest.approx(1201 * sum(_core.step_cost_bounds(None, "auv")))
+    for gamma in (0.99, 0.995, 0.999, 1.0):
+        assert _discounted(crash, gamma) < _discounted(lqr, gamma), gamma
+
+
+def test_the_termination_cost_follows_the_episode_length_and_can_be_set():
+    short = vbs_gym.VBSHoverEnv(max_episode_steps=600)
+    assert short.config.params["episode"]["max_time"] == 600.0
+    bounds = _core.step_cost_bounds(json.dumps(short.config.params), "auv")
+    assert _core.termination_cost(json.dumps(short.config.params), "auv") == pytest.approx(601 * sum(bounds))
+    env = gym.make("VBSHover-v0", params={"reward": {"termination_cost": 50.0}}, sensor_noise=False)
+    env.reset(seed=0)
+    for _ in range(400):
+        _, r, term, trunc, info = env.step(np.ones(2, np.float32))
+        if term:
+            break
+    assert term and info["reward_termination"] == 50.0
+    assert r == pytest.approx(-(info["reward_depth"] + info["reward_energy"] + info["reward_pitch"] + 50.0))
+    with pytest.raises(vbs_gym.ParameterError, match="reward.termination_cost"):
+        gym.make("VBSHover-v0", params={"reward": {"termination_cost": -1.0}})
+
+
+def test_the_pitch_limit_ends_the_episode_like_a_crash():
+    env = gym.make("VBSHover-v0", sensor_noise=False)
+    env.reset(seed=0)
+    for _ in range(600):
+        _, r, term, trunc, info = env.step(np.array([1.0, -1.0], np.float32))
+        if term:
+            break
+    assert term and abs(info["pitch"]) >= math.radians(30) and info["depth"] < 100
+    assert info["reward_termination"] > 1e4
+    with pytest.raises(vbs_gym.ParameterError, match="episode.pitch_limit"):
+        gym.make("VBSHover-v0", params={"episode": {"pitch_limit": 0.0}})
+
+
+def test_the_classical_baselines_never_terminate_in_the_nominal_and_disturbed_scenarios():
+    """The pitch limit (30 deg) and the crush depth are far from what the baselines do: their
+    largest pitch over the suite is about 5 deg (the MPC's 17 deg, docs/baselines.md)."""
+    from vbs_gym.evaluation.policies import policy_factory
+    from vbs_gym.evaluation.scenarios import scenario_kwargs
+
+    for scenario in ("nominal", "payload_release", "internal_wave", "targets_10_60"):
+        envs = gym.make_vec("VBSHover-v0", num_envs=4, **scenario_kwargs(scenario))
+        for spec in ("lqr", "pid", "lqg_tuned"):
+            _, make = policy_factory(spec)
+            pol = make(envs)
+            obs, _ = envs.reset(seed=5)
+            pol.reset(np.ones(4, bool))
+            worst = 0.0
+            for _ in range(envs.max_episode_steps):
+                obs, _, term, _, info = envs.step(pol.act(obs).astype(np.float32))
+                assert not term.any(), (scenario, spec)
+                worst = max(worst, float(np.abs(info["pitch"]).max()))
+            assert worst < math.radians(10), (scenario, spec, math.degrees(worst))
+
+
+def test_the_observation_layout_keeps_the_measured_prefix_and_adds_the_learning_entries():
+    names = list(_core.AUV_OBS_NAMES)
+    assert names[:9] == [
+        "depth_error", "depth", "heave_velocity", "pitch", "pitch_rate",
+        "ballast1", "ballast2", "pump_flow1", "pump_flow2",
+    ]
+    assert names[9:] == [
+        "depth_error_fine", "heave_velocity_fine", "last_command1", "last_command2", "depth_error_integral",
+    ]
+    assert list(_core.BUOY_OBS_NAMES)[5:] == [
+        "depth_error_fine", "heave_velocity_fine", "last_command1", "depth_error_integral",
+    ]
+    scales = _core.observation_scales()
+    assert scales["depth_error_fine"] == 1.0 and scales["heave_velocity_fine"] == 0.05
+    assert scales["depth_error_integral"] == 100.0
+
+
+def test_the_learning_entries_by_hand_in_state_mode():
+    """In state mode the entries come from the true state: check them against the info."""
+    env = gym.make("VBSHover-v0", obs_mode="state", target_depth=2.0)
+    obs, _ = env.reset(seed=1)
+    idx = {n: i for i, n in enumerate(_core.AUV_OBS_NAMES)}
+    integral = 0.0
+    for k in range(60):
+        a = np.array([0.8, 0.6] if k < 20 else [-0.2, -0.1], np.float32)
+        obs, _, _, _, info = env.step(a)
+        e = info["depth_error"]
+        if abs(e) < 3.0:
+            integral = float(np.clip(integral + e, -100, 100))
+        assert obs[idx["depth_error_fine"]] == np.float32(math.tanh(e / 1.0))
+        assert obs[idx["heave_velocity_fine"]] == np.float32(math.tanh(info["heave_velocity"] / 0.05))
+        assert obs[idx["last_command1"]] == a[0] and obs[idx["last_command2"]] == a[1]
+        assert obs[idx["depth_error_integral"]] == pytest.approx(integral / 100.0, abs=1e-6)
+    assert integral != 0.0
+
+
+@pytest.mark.parametrize("mode", ["ballast", "heave_trim"])
+def test_set_point_modes_track_through_gym_make(mode):
+    env = gym.make("VBSHover-v0", action_mode=mode, sensor_noise=False, target_depth=0.0)
+    env.reset(seed=0)
+    a = np.array([0.4, 0.4] if mode == "ballast" else [0.4, 0.0], np.float32)
+    for _ in range(40):
+        _, _, term, _, info = env.step(a)
+    assert not term
+    np.testing.assert_allclose(info["ballast"], [1.0, 1.0], atol=0.03 + 1e-9)
+
+
+def test_action_mode_errors_are_clear_and_the_baselines_refuse_set_points():
+    with pytest.raises(vbs_gym.ParameterError, match="did you mean 'ballast'"):
+        gym.make("VBSHover-v0", action_mode="balast")
+    with pytest.raises(vbs_gym.ParameterError, match="two tanks"):
+        gym.make("VBSBuoy-v0", action_mode="heave_trim")
+    buoy = gym.make("VBSBuoy-v0", action_mode="ballast")
+    assert buoy.action_space.shape == (1,)
+    with pytest.raises(vbs_gym.OptionError, match="action_mode='flow'"):
+        LQR(action_mode="ballast")
+
+
+def test_the_evaluation_builds_a_policy_its_own_action_mode(tmp_path):
+    """A model saved by the trainer carries its action mode; `evaluate` builds that policy's
+    environments with it, beside a baseline on flow commands."""
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+
+    from vbs_gym.evaluation.policies import policy_factory
+    from vbs_gym.sb3 import VBSVecEnv
+    from vbs_gym.tools.train import save_model
+
+    model = PPO("MlpPolicy", VBSVecEnv(2, action_mode="heave_trim"), n_steps=8, batch_size=16, device="cpu")
+    model.vbs_env_kwargs = {"action_mode": "heave_trim"}
+    path = tmp_path / "m.zip"
+    save_model(model, str(path))
+    _, make = policy_factory(str(path))
+    assert make.env_kwargs == {"action_mode": "heave_trim"}
+    res = vbs_gym.evaluate([str(path), "lqr"], ["nominal"], episodes=2, max_episode_steps=30)
+    assert [r["policy"] for r in res.rows] == ["m.zip", "lqr"]
+    assert all(r["energy_wh"] is not None for r in res.rows)
+
+
+def _run(cmd, timeout=300):
+    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env)
+    assert p.returncode == 0, f"{cmd} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}"
+    return p
+
+
+@pytest.mark.parametrize("algo,config,hp", [
+    ("ppo", "ppo_mlp.yaml", ["n_steps:64", "batch_size:512"]),
+    ("sac", "sac_mlp.yaml", ["learning_starts:500", "batch_size:64", "buffer_size:10000"]),
+])
+def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, config, hp):
+    """Each recommended config trains for a few thousand steps with its own settings (plain
+    MlpPolicy, heave/trim set-points), evaluates, and saves a model that `vbs-gym eval` runs in
+    its action mode."""
+    pytest.importorskip("stable_baselines3")
+    out = tmp_path / algo
+    _run(VBS_GYM + [
+        "train", "--algo", algo, "--config", str(AGENTS / "configs" / config), "--timesteps", "4096",
+        "--out", str(out), "--seed", "1", "--no-progress", "-v", "0", "--no-tensorboard",
+        "--hyperparams", *hp, "eval_freq:2048", "eval_episodes:2",
+    ])
+    data = json.loads(__import__("zipfile").ZipFile(out / "model.zip").read("data"))
+    assert data["policy_class"]["__module__"].endswith("policies")
+    assert data["vbs_env_kwargs"] == {"action_mode": "heave_trim"}
+    lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
+    assert lines and all("nominal/mean_return" in d and "wall_s" in d for d in lines)
+    p = _run(VBS_GYM + ["eval", "--policy", f"{out / 'model.zip'}@{out / 'vecnormalize.pkl'}", "--episodes", "2",
+                        "--scenario", "nominal", "--max-episode-steps", "40", "--json", str(tmp_path / "e.json")])
+    rows = json.loads((tmp_path / "e.json").read_text())["results"]
+    assert rows[0]["energy_wh"] is not None, p.stdout
+
+
+def test_recommended_torchrl_config_trains_a_few_thousand_frames(tmp_path):
+    pytest.importorskip("torchrl")
+    out = tmp_path / "trl"
+    _run([
+        sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(AGENTS / "configs" / "torchrl_ppo_mlp.yaml"),
+        "--timesteps", "4096", "--n-envs", "16", "--out", str(out), "--eval-freq", "2048",
+    ])
+    import torch
+
+    module = torch.load(out / "policy.pt", map_location="cpu", weights_only=False)
+    assert module.vbs_env_kwargs == {"action_mode": "heave_trim"}
+    lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
+    assert lines and "targets_10_60/success_rate" in lines[0]
+    res = vbs_gym.evaluate([str(out / "policy.pt")], ["nominal"], episodes=2, max_episode_steps=30)
+    assert res.rows[0]["energy_wh"] is not None
