@@ -79,7 +79,8 @@ def test_numpy_plant_matches_the_core_noise_free():
                 [0.3 * np.sin(0.05 * t), -0.2 * np.cos(0.03 * t)],
                 [1.0 if t < 10 else (-1.0 if 60 < t < 80 else 0.0), 0.5 if t < 10 else 0.0],
                 [0.1, 0.1] if t < 100 else [-0.1, -0.1],
-                [0.2 * np.sign(np.sin(0.1 * t)), -0.1],
+                # Reversals on both pumps, a little apart (an opposed pair pitches past the limit).
+                [0.2 * np.sign(np.sin(0.1 * t)), 0.1 * np.sign(np.sin(0.1 * t))],
             ]
         )
         obs, reward, terminated, truncated, _ = core.step(a)

@@ -241,3 +241,22 @@ def test_recommended_torchrl_config_trains_a_few_thousand_frames(tmp_path):
     assert lines and "targets_10_60/success_rate" in lines[0]
     res = vbs_gym.evaluate([str(out / "policy.pt")], ["nominal"], episodes=2, max_episode_steps=30)
     assert res.rows[0]["energy_wh"] is not None
+
+
+@pytest.mark.parametrize("spec", [
+    "agents/policies/ppo_mlp.zip@agents/policies/ppo_mlp_vecnormalize.pkl",
+    "agents/policies/torchrl_ppo_mlp.pt",
+])
+def test_the_shipped_plain_mlp_policies_reach_and_hold_the_target(spec):
+    """The shipped plain-MLP policies (docs/agents.md) run in their own action mode and, on
+    seeds they were not selected on, reach and hold the nominal and a 10-60 m target."""
+    pytest.importorskip("stable_baselines3")
+    if spec.endswith(".pt"):
+        pytest.importorskip("torchrl")
+    path = spec.split("@")[0]
+    assert (ROOT / path).exists(), f"{path} must be shipped"
+    spec = "@".join(str(ROOT / p) for p in spec.split("@"))
+    res = vbs_gym.evaluate([spec], ["nominal", "targets_10_60"], episodes=8, seed=500)
+    for row in res.rows:
+        assert row["success_rate"] == 1.0, row
+        assert row["depth_rmse_m"] < 0.6, row

@@ -1,7 +1,7 @@
 //! The policies' per-step calls allocate nothing (a counting global allocator).
 
 use baselines::{LqgPolicy, LqrPolicy, PidGains, PidPolicy, Policy};
-use env_core::Params;
+use env_core::{Params, AUV_OBS_DIM};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -30,7 +30,7 @@ fn act_and_reset_do_not_allocate() {
         Box::new(LqgPolicy::paper(&p, n).unwrap()),
         Box::new(PidPolicy::new(&p, PidGains::default(), n).unwrap()),
     ];
-    let obs: Vec<f32> = (0..n * 9).map(|k| ((k % 17) as f32 - 8.0) / 10.0).collect();
+    let obs: Vec<f32> = (0..n * AUV_OBS_DIM).map(|k| ((k % 17) as f32 - 8.0) / 10.0).collect();
     let mut actions = vec![0.0; 2 * n];
     let mask: Vec<bool> = (0..n).map(|i| i % 3 == 0).collect();
     for pol in policies.iter_mut() {

@@ -222,25 +222,32 @@ fn observations_are_scaled_clipped_and_state_mode_is_exact() {
 fn reward_is_minus_the_sum_of_its_reported_terms() {
     let p = Params::auv();
     let rw = p.reward.clone();
+    let bounds = p.step_cost_bounds();
+    let cost = p.termination_cost();
     let mut one = One::new(p);
     for k in 0..80 {
         let c = if k < 40 { [1.0, 0.5] } else { [-0.5, -1.0] };
         one.step(&c);
         let o = &one.out;
+        // Each term at most its bound (they bind only on the terminating step).
         let terms = [
-            rw.depth_weight * (o.depth[0] - 60.0).abs() / rw.depth_scale,
-            rw.energy_weight * o.step_energy[0] / rw.energy_scale,
-            rw.pitch_weight * o.pitch[0].abs() / rw.pitch_scale,
+            (rw.depth_weight * (o.depth[0] - 60.0).abs() / rw.depth_scale).min(bounds[0]),
+            (rw.energy_weight * o.step_energy[0] / rw.energy_scale).min(bounds[1]),
+            (rw.pitch_weight * o.pitch[0].abs() / rw.pitch_scale).min(bounds[2]),
         ];
         assert!((o.reward_depth[0] - terms[0]).abs() < 1e-12);
         assert!((o.reward_energy[0] - terms[1]).abs() < 1e-12);
         assert!((o.reward_pitch[0] - terms[2]).abs() < 1e-12);
-        assert_eq!(o.reward_termination[0], 0.0, "no termination in this dive");
+        let expected = if o.terminated[0] { cost } else { 0.0 };
+        assert_eq!(o.reward_termination[0], expected);
         assert_eq!(
             o.reward[0],
             -(((o.reward_depth[0] + o.reward_energy[0]) + o.reward_pitch[0]) + o.reward_termination[0])
         );
         assert!((o.depth_error[0] - (o.depth[0] - 60.0)).abs() < 1e-12);
+        if o.terminated[0] {
+            break;
+        }
     }
 }
 

@@ -285,34 +285,56 @@ class VBSHoverEnv(_VBSEnv):
 
     ## Action Space
 
-    ``Box(-1, 1, (2,), float32)``: one command per pump (forward, aft), the fraction of the
-    maximum flow (5 kg/min); positive floods (takes water in, heavier), negative expels.
+    ``Box(-1, 1, (2,), float32)``, by ``action_mode`` (``docs/model.md`` section 12):
+
+    * ``"flow"`` (default): one command per pump (forward, aft), the fraction of the maximum
+      flow (5 kg/min); positive floods (takes water in, heavier), negative expels.
+    * ``"ballast"``: one ballast set-point per tank, the fraction of the tank capacity (2.5 kg
+      either side of neutral). A ballast loop in the core drives each pump toward its
+      set-point on the measured ballast, at up to the maximum flow, and leaves it off within a
+      0.03 kg dead band (``action.ballast_deadband``) so that it does not chase sensor noise.
+    * ``"heave_trim"``: a heave set-point h and a trim set-point t; tank 1 tracks clip(h + t),
+      tank 2 clip(h - t), through the same loop. The recommended training configurations use
+      this mode.
+
     Values outside [-1, 1] are clipped; NaN or infinite values raise
     :class:`vbs_gym.ActionError`. A float32/float64 array or a list of numbers of shape
     ``(2,)``; integers (in a list or an int array) are taken as floats.
 
     ## Observation Space
 
-    ``Box(-1, 1, (9,), float32)``, each quantity divided by its scale and clipped to [-1, 1]:
+    ``Box(-1, 1, (14,), float32)``, each quantity divided by its scale and clipped to [-1, 1]
+    (the fine entries: tanh of the ratio):
 
-    | Num | Observation                          | Scale (default)      |
-    |-----|--------------------------------------|----------------------|
-    | 0   | depth error (measured - target), m   | 100 m                |
-    | 1   | depth, m                             | 100 m                |
-    | 2   | heave velocity, m/s                  | 0.5 m/s              |
-    | 3   | pitch, rad (nose-up positive)        | 30 deg               |
-    | 4   | pitch rate, rad/s                    | 0.1 rad/s            |
-    | 5-6 | ballast of tank 1 / 2, kg            | tank capacity 2.5 kg |
-    | 7-8 | pump flow 1 / 2, kg/s                | max flow 5 kg/min    |
+    | Num | Observation                                   | Scale (default)      |
+    |-----|-----------------------------------------------|----------------------|
+    | 0   | depth error (measured - target), m            | 100 m                |
+    | 1   | depth, m                                      | 100 m                |
+    | 2   | heave velocity, m/s                           | 0.5 m/s              |
+    | 3   | pitch, rad (nose-up positive)                 | 30 deg               |
+    | 4   | pitch rate, rad/s                             | 0.1 rad/s            |
+    | 5-6 | ballast of tank 1 / 2, kg                     | tank capacity 2.5 kg |
+    | 7-8 | pump flow 1 / 2, kg/s                         | max flow 5 kg/min    |
+    | 9   | depth error, fine: tanh(e / 1 m)              | 1 m                  |
+    | 10  | heave velocity, fine: tanh(w / 0.05 m/s)      | 0.05 m/s             |
+    | 11-12 | the last action (clipped; 0 after a reset)  | 1                    |
+    | 13  | depth-error integral, m s (while abs(e) < 3 m)| 100 m s (clamped)    |
 
     With ``obs_mode="sensors"`` (default) these are sensor readings; with ``"state"`` the
-    true values.
+    true values. Entries 0-8 are the measured quantities on their dive scales; 9-13 are there
+    so that a plain MLP can read the hover (errors of centimetres) and act against a steady
+    offset.
 
     ## Rewards
 
-    ``r = -(w_depth |z - z_target| / 10 m + w_energy E_step / 100 J + w_pitch |theta| / 10 deg)``
-    with weights ``depth = 1``, ``energy = 0.1``, ``pitch = 0.1`` by default. Each term is in
-    the step's info (``reward_depth``, ``reward_energy``, ``reward_pitch``).
+    ``r = -(w_depth |z - z_target| / 10 m + w_energy E_step / 100 J + w_pitch |theta| / 10 deg
+    + C_termination)`` with weights ``depth = 1``, ``energy = 0.1``, ``pitch = 0.1`` by
+    default; each of the first three terms is at most its bound on a surviving step (10,
+    0.231, 0.3), and ``C_termination``, charged on the step that terminates the episode, is
+    (horizon steps + 1) x the sum of the bounds (12,650 for 1200 steps): no terminated episode
+    returns as much as any episode that survives, and at the step where an episode ends,
+    ending is worth less than going on, for every discount factor. Each term is in the step's
+    info (``reward_depth``, ``reward_energy``, ``reward_pitch``, ``reward_termination``).
 
     ## Starting State
 
@@ -324,8 +346,10 @@ class VBSHoverEnv(_VBSEnv):
 
     ## Episode End
 
-    * Termination: the depth reaches ``episode.crush_depth`` (seabed / crush depth, 100 m), or
-      the physics went non-finite (see ``on_non_finite``).
+    * Termination: the depth reaches ``episode.crush_depth`` (seabed / crush depth, 100 m),
+      the pitch magnitude reaches ``episode.pitch_limit`` (30 deg: AUVs of this class keep
+      within a few tens of degrees; a policy once found a hover at 46 deg), or the physics
+      went non-finite (see ``on_non_finite``). Each ends with the termination cost.
     * Truncation: the episode time reaches ``episode.max_time`` (1200 s = 1200 steps of 1 s
       by default); the environment truncates itself, from its parameters (no registered
       ``TimeLimit``).
@@ -359,7 +383,9 @@ class VBSHoverEnv(_VBSEnv):
       move in their last digits), ``reset(options={"target_depth": ...})`` sets the
       episode's target (goal-conditioned resets), unknown reset options are refused, and the
       episode length follows ``episode.max_time`` through ``gym.make`` (registered without a
-      ``TimeLimit``).
+      ``TimeLimit``). Learnable as shipped: the termination cost, the 30 deg pitch limit, the
+      observation's learning entries 9-13 (14 entries, against 9) and ``action_mode``; returns
+      of episodes that survive are unchanged.
     """
 
     _vehicle = "auv"
@@ -408,20 +434,24 @@ class VBSBuoyEnv(_VBSEnv):
 
     ## Action Space
 
-    ``Box(-1, 1, (1,), float32)``: the pump command, the fraction of the maximum flow;
-    positive floods (heavier), negative expels. Clipped to [-1, 1]; NaN or infinite values
-    raise :class:`vbs_gym.ActionError`.
+    ``Box(-1, 1, (1,), float32)``: with ``action_mode="flow"`` (default) the pump command, the
+    fraction of the maximum flow, positive floods (heavier); with ``"ballast"`` a ballast
+    set-point, the fraction of the tank capacity, tracked by the core's ballast loop (as
+    VBSHover). Clipped to [-1, 1]; NaN or infinite values raise :class:`vbs_gym.ActionError`.
 
     ## Observation Space
 
-    ``Box(-1, 1, (5,), float32)``: ``[depth error, depth, heave velocity, ballast, pump
-    flow]``, each divided by its scale (2.5 m, 2.5 m, 0.5 m/s, tank capacity, max flow in the
-    tank; 100 m for depths at sea) and clipped to [-1, 1].
+    ``Box(-1, 1, (9,), float32)``: ``[depth error, depth, heave velocity, ballast, pump flow,
+    depth error fine, heave velocity fine, last action, depth-error integral]``, each divided
+    by its scale (2.5 m, 2.5 m, 0.5 m/s, tank capacity, max flow; tanh(e / 0.1 m),
+    tanh(w / 0.05 m/s), 1, 10 m s in the tank; 100 m, 1 m and 100 m s at sea) and clipped to
+    [-1, 1].
 
     ## Rewards
 
-    ``r = -(w_depth |z - z_target| / depth_scale + w_energy E_step / 100 J)`` with
-    ``depth_scale`` 0.5 m in the tank (10 m at sea); there is no pitch.
+    ``r = -(w_depth |z - z_target| / depth_scale + w_energy E_step / 100 J + C_termination)``
+    with ``depth_scale`` 0.5 m in the tank (10 m at sea), each term bounded as for VBSHover,
+    and the termination cost on the step that reaches the floor; there is no pitch.
 
     ## Starting State
 
@@ -460,7 +490,8 @@ class VBSBuoyEnv(_VBSEnv):
       within v0 (the next release): the default physics step is 0.0625 s (the old 0.1 s left
       1.5e-3 m of error under full-flow bang-bang in the tank), goal-conditioned resets
       (``options={"target_depth": ...}``), unknown reset options refused, the episode length
-      follows ``episode.max_time`` through ``gym.make``.
+      follows ``episode.max_time`` through ``gym.make``; the termination cost, the learning
+      entries of the observation (9 entries, against 5) and ``action_mode``.
 """
 
     _vehicle = "buoy"

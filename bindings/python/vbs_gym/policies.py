@@ -97,7 +97,10 @@ class ResidualLQRPolicy(ActorCriticPolicy):
         self._init_shape = None
         super().__init__(*args, **kwargs)
         if base_gain is None:
-            base_gain = lqr_obs_gain() if base == "lqr" else np.zeros((2, self.observation_space.shape[0]))
+            n = self.observation_space.shape[0]
+            # A model trained on the nine-entry observation reads its prefix (the LQR's gain on
+            # the learning entries is zero).
+            base_gain = lqr_obs_gain()[:, :n] if base == "lqr" else np.zeros((2, n))
         self.base = base
         self.learn_gain = bool(learn_gain)
         self.gain_lr_scale = float(gain_lr_scale)

@@ -46,8 +46,10 @@ _VERSION_HISTORY = """
     * v0: initial version (vbs-gym 0.1.0). Since then, within v0 (the next release): the
       default physics step (0.2 s for the AUV, 0.0625 s for the stand-alone VBS),
       goal-conditioned resets (``options={"target_depth": d or an array of num_envs}``, with
-      ``reset_mask``), unknown reset options refused, ``copy=False``, and the episode length
-      following ``episode.max_time`` through ``gym.make_vec``.
+      ``reset_mask``), unknown reset options refused, ``copy=False``, the episode length
+      following ``episode.max_time`` through ``gym.make_vec``, and learnable as shipped: the
+      termination cost, the pitch limit, the observation's learning entries and
+      ``action_mode`` (``docs/model.md`` section 12).
 """
 
 

@@ -10,7 +10,9 @@ vectorised over N environments with NumPy arrays:
 - the pump with valve delay, slew limit, pressure limit and tank limits (the same phase logic as
   env-core/src/pump.rs, with masks), electrical energy,
 - classic RK4 at 0.2 s, five physics steps per 1 s control step (the default), the surface condition,
-- observation from the true state (scaled and clipped, float32) and the default reward.
+- observation from the true state (scaled and clipped, float32, with the learning entries: fine
+  depth error and heave velocity, last command, depth-error integral) and the default reward
+  (bounded terms, the termination cost, the pitch limit).
 
 No sensor noise (the Rust core in the benchmark does draw it, so this side does less work).
 The ``numpy`` row of ``vbs-gym bench`` (:mod:`vbs_gym.tools.bench`); ``tests/test_bench.py``
@@ -42,6 +44,11 @@ DT, SUBSTEPS = 0.2, 5
 CRUSH, MAX_STEPS = 100.0, 1200
 TARGET = 60.0
 OBS_SCALES = np.array([100.0, 100.0, 0.5, np.deg2rad(30.0), 0.1, CAP, CAP, QMAX, QMAX])
+FINE_DEPTH, FINE_VELOCITY, INTEGRAL_BAND, INTEGRAL_LIMIT = 1.0, 0.05, 3.0, 100.0
+PITCH_LIMIT = np.deg2rad(30.0)
+# docs/model.md section 12: the per-step bounds and the termination cost at the defaults.
+BOUNDS = np.array([CRUSH / 10.0, 0.1 * 2 * (P0 + P_RATED * QMAX / (RHO0 * ETA)) / 100.0, 0.1 * 3.0])
+TERMINATION_COST = (MAX_STEPS + 1) * BOUNDS.sum()
 
 
 def radius(s):
@@ -112,17 +119,25 @@ class NumpyAUV:
             self.switch_left = np.zeros((2, n))
             self.switch_to = np.zeros((2, n))
             self.steps = np.zeros(n)
+            self.last_cmd = np.zeros((2, n))
+            self.integral = np.zeros(n)
         else:
             self.s[:, mask] = 0.0
             for a in (self.flow, self.valve, self.switch_left, self.switch_to):
                 a[:, mask] = 0.0
             self.steps[mask] = 0.0
+            self.last_cmd[:, mask] = 0.0
+            self.integral[mask] = 0.0
         return self.observation()
 
     def observation(self):
         s = self.s
-        rows = np.stack([s[3] - TARGET, s[3], s[0], s[2], s[1], s[4], s[5], self.flow[0], self.flow[1]], axis=1)
-        return np.clip(rows / OBS_SCALES, -1.0, 1.0).astype(np.float32)
+        e = s[3] - TARGET
+        rows = np.stack([e, s[3], s[0], s[2], s[1], s[4], s[5], self.flow[0], self.flow[1]], axis=1)
+        coarse = np.clip(rows / OBS_SCALES, -1.0, 1.0)
+        learning = np.stack([np.tanh(e / FINE_DEPTH), np.tanh(s[0] / FINE_VELOCITY), self.last_cmd[0],
+                             self.last_cmd[1], self.integral / INTEGRAL_LIMIT], axis=1)
+        return np.concatenate([coarse, learning], axis=1).astype(np.float32)
 
     # -- physics -------------------------------------------------------------------------------
 
@@ -248,9 +263,14 @@ class NumpyAUV:
             energy += np.sum(P0 * q / QMAX + head * q / (RHO0 * ETA), axis=0) * DT
             self.rk4(mean)
         self.steps += 1.0
+        self.last_cmd = cmd
         s = self.s
-        reward = -(np.abs(s[3] - TARGET) / 10.0 + 0.1 * energy / 100.0 + 0.1 * np.abs(s[2]) / np.deg2rad(10.0))
-        terminated = s[3] >= CRUSH
+        e = s[3] - TARGET
+        self.integral = np.where(np.abs(e) < INTEGRAL_BAND,
+                                 np.clip(self.integral + e, -INTEGRAL_LIMIT, INTEGRAL_LIMIT), self.integral)
+        terms = np.stack([np.abs(e) / 10.0, 0.1 * energy / 100.0, 0.1 * np.abs(s[2]) / np.deg2rad(10.0)])
+        terminated = (s[3] >= CRUSH) | (np.abs(s[2]) >= PITCH_LIMIT)
+        reward = -(np.minimum(terms, BOUNDS[:, None]).sum(axis=0) + np.where(terminated, TERMINATION_COST, 0.0))
         truncated = self.steps >= MAX_STEPS
         obs = self.observation()
         done = terminated | truncated

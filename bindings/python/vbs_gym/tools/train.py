@@ -256,9 +256,15 @@ def _make_eval_callback(
                     norm.save(os.path.join(best, "vecnormalize.pkl"))
                 with open(os.path.join(best, "eval.json"), "w", encoding="utf-8") as f:
                     json.dump(line, f, indent=2)
-            if self.verbose:
-                nom = {k: v for k, v in line.items() if k.startswith(f"{scenarios[0]}/")}
-                print(f"[eval] {self.num_timesteps} steps: score {score:.1f} {nom}", file=sys.stderr, flush=True)
+            # The curve's progress, always (one line per evaluation).
+            parts = [f"[eval] {self.num_timesteps} steps, {line['wall_s'] / 60:.1f} min:"]
+            for sc in scenarios:
+                rmse, wh, ok = (line.get(f"{sc}/{m}") for m in ("depth_rmse_m", "energy_wh", "success_rate"))
+                parts.append(
+                    f"{sc} rmse {'-' if rmse is None else f'{rmse:.3f} m'}, "
+                    f"{'-' if wh is None else f'{wh:.2f} Wh'}, success {'-' if ok is None else f'{ok:.2f}'};"
+                )
+            print(" ".join(parts) + f" score {score:.1f}", file=sys.stderr, flush=True)
 
         def _on_step(self) -> bool:
             if self.num_timesteps >= self.next_at:
@@ -311,7 +317,8 @@ def train(
     path or a dict); returns ``run.json``'s content (paths, seed, timesteps, wall time).
     ``init_from``: a model ``.zip`` of the same algorithm and policy whose parameters (policy
     and optimiser) the run starts from (a second training stage, e.g. with other reward
-    weights); the VecNormalize statistics start afresh."""
+    weights); the observation statistics start from the ``vecnormalize.pkl`` beside it (if
+    any), the reward's afresh."""
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
@@ -378,6 +385,11 @@ def train(
     model.vbs_env_kwargs = policy_env_kwargs(env_kwargs)
     if init_from is not None:
         model.set_parameters(os.fspath(init_from), exact_match=True, device="cpu")
+        # The policy was trained on observations normalised by stage 1's statistics: start from
+        # them (the reward's statistics start afresh, the reward may differ).
+        stats = Path(init_from).with_name("vecnormalize.pkl")
+        if norm_kw is not None and norm_kw.get("norm_obs", True) and stats.exists():
+            env.obs_rms = VecNormalize.load(os.fspath(stats), venv).obs_rms.copy()
 
     callbacks = []
     ck = int(float(hp.get("checkpoint_freq", 0) or 0))

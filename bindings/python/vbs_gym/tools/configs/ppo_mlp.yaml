@@ -14,7 +14,7 @@ VBSHover-v0:
   n_epochs: 5
   gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: !!float 3e-4
+  learning_rate: lin_3e-4
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5

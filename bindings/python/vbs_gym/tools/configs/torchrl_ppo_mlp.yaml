@@ -2,7 +2,7 @@
 # a plain MLP actor and critic; the same environment settings as ppo_mlp.yaml (docs/agents.md).
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 8e6
+  n_timesteps: !!float 4e6
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5

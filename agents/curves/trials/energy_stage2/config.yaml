@@ -1,0 +1,33 @@
+# Stage 2 of ppo_mlp.yaml (rl-zoo3 layout): from a stage-1 model (`vbs-gym train --init-from
+# runs/ppo_mlp/model.zip`), the same plain MlpPolicy and settings with five times the energy
+# weight in the training reward and a lower learning rate. The evaluation (and every table) uses
+# the env's default reward. See docs/agents.md.
+VBSHover-v0:
+  n_envs: 64                 # one native batch (VBSVecEnv)
+  n_timesteps: !!float 3e6
+  policy: 'MlpPolicy'
+  # clip_reward is lifted so that the normalised reward keeps the termination cost's ordering
+  # (with SB3's default of 10 a crash would cost the same as a few bad steps).
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_reward': 1.0e6}"
+  n_steps: 256
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 1e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), log_std_init=-1.0)"
+  # Training environments: heave/trim ballast set-points, targets drawn in [10, 62] m,
+  # 600-step episodes; the evaluation uses the standard 1200-step scenario suite.
+  env_kwargs:
+    action_mode: heave_trim
+    reward_weights: {energy: 0.5}   # five times the default: stage 2 trades error for energy
+    target_depth: [10.0, 62.0]
+    max_episode_steps: 600
+  stagger: true
+  eval_freq: 500000
+  eval_episodes: 16
+  eval_scenarios: [nominal, targets_10_60]
