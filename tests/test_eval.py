@@ -88,7 +88,7 @@ def test_sb3_zip_with_vecnormalize_and_torch_module(tmp_path):
     model = sb3.PPO("MlpPolicy", venv, n_steps=8, batch_size=8, seed=0, device="cpu")
     model.save(tmp_path / "m.zip")
     venv.save(str(tmp_path / "vn.pkl"))
-    net = torch.nn.Sequential(torch.nn.Linear(9, 2), torch.nn.Tanh())
+    net = torch.nn.Sequential(torch.nn.Linear(vbs_gym._core.AUV_OBS_DIM, 2), torch.nn.Tanh())
     torch.save(net, tmp_path / "net.pt")
     r = evaluate(
         [f"{tmp_path / 'm.zip'}@{tmp_path / 'vn.pkl'}", str(tmp_path / "net.pt")],

@@ -18,7 +18,9 @@ def _obs(depth, target=60.0, ballast=(0.0, 0.0), **state):
     sc = observation_scales()
     phys = {"depth_error": depth - target, "depth": depth, "heave_velocity": 0.0, "pitch": 0.0, "pitch_rate": 0.0,
             "ballast1": ballast[0], "ballast2": ballast[1], "pump_flow1": 0.0, "pump_flow2": 0.0, **state}
-    return np.array([phys[k] / sc[k] for k in AUV_OBS_NAMES], dtype=np.float32)
+    # The learning entries (fine copies, last command, integral) are 0 here: the MPC reads the
+    # first nine.
+    return np.array([phys.get(k, 0.0) / sc[k] for k in AUV_OBS_NAMES], dtype=np.float32)
 
 
 def test_reaches_the_target_noise_free():

@@ -43,7 +43,8 @@ UNSTABLE = {
     "hull": {"max_diameter": 0.05},
     "vbs": {"tank_capacity": 50.0, "max_flow": 50.0, "slew_time": 0.01, "valve_delay": 0.0},
     "timing": {"physics_step": 10.0, "control_period": 10.0},
-    "episode": {"max_time": 1e5},
+    # No pitch limit to speak of: these tests are about the physics going non-finite.
+    "episode": {"max_time": 1e5, "pitch_limit": 1e9},
 }
 FLOOD = np.ones(2, np.float32)
 QUIET = np.zeros(2, np.float32)

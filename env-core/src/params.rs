@@ -790,7 +790,8 @@ impl Params {
             v.range("episode.target_depth_range", range, 0.0, e.crush_depth)?;
         }
         v.positive("episode.max_time", e.max_time)?;
-        v.within("episode.pitch_limit", e.pitch_limit, 1e-3, std::f64::consts::PI)?;
+        // Above pi it never binds (a tumbling vehicle's pitch is not wrapped): "no limit".
+        v.within("episode.pitch_limit", e.pitch_limit, 1e-3, 1e12)?;
         if e.max_time < t.control_period {
             return Err(Error::param(
                 "episode.max_time",
