@@ -82,24 +82,34 @@ def test_train_sac_script(tmp_path):
     assert a.shape == (2, 2) and np.all(np.abs(a) <= 1)
 
 
-def test_train_torchrl_script(tmp_path):
+@pytest.mark.parametrize("config,env_kwargs", [
+    ("torchrl_ppo.yaml", None),
+    # The recommended plain-MLP config (docs/agents.md): the module keeps its action mode, and
+    # the evaluation callback writes the curve.
+    ("torchrl_ppo_mlp.yaml", {"action_mode": "heave_trim"}),
+])
+def test_train_torchrl_script(tmp_path, config, env_kwargs):
     """agents/train_torchrl.py: a few thousand frames; the saved deterministic module loads and
     `vbs_gym.evaluate` runs it."""
     pytest.importorskip("torchrl")
     out = tmp_path / "trl"
     _run([
-        sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(AGENTS / "configs" / "torchrl_ppo.yaml"),
-        "--timesteps", "2048", "--n-envs", "16", "--out", str(out), "--eval-freq", "0",
+        sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(AGENTS / "configs" / config),
+        "--timesteps", "4096", "--n-envs", "16", "--out", str(out), "--eval-freq", "2048" if env_kwargs else "0",
     ])
     import torch
 
     module = torch.load(out / "policy.pt", map_location="cpu", weights_only=False)
     assert list(module.in_keys) == ["observation"]
+    assert module.vbs_env_kwargs == (env_kwargs or {})
+    if env_kwargs:
+        lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
+        assert lines and "targets_10_60/success_rate" in lines[0]
     import vbs_gym
 
     res = vbs_gym.evaluate([str(out / "policy.pt")], ["nominal"], episodes=2, max_episode_steps=50)
     assert res.rows[0]["energy_wh"] is not None
-    assert json.loads((out / "run.json").read_text())["timesteps"] >= 2048
+    assert json.loads((out / "run.json").read_text())["timesteps"] >= 4096
 
 
 def test_residual_policy_starts_as_the_lqr():

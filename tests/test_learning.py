@@ -226,23 +226,6 @@ def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, conf
     assert rows[0]["energy_wh"] is not None, p.stdout
 
 
-def test_recommended_torchrl_config_trains_a_few_thousand_frames(tmp_path):
-    pytest.importorskip("torchrl")
-    out = tmp_path / "trl"
-    _run([
-        sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(AGENTS / "configs" / "torchrl_ppo_mlp.yaml"),
-        "--timesteps", "4096", "--n-envs", "16", "--out", str(out), "--eval-freq", "2048",
-    ])
-    import torch
-
-    module = torch.load(out / "policy.pt", map_location="cpu", weights_only=False)
-    assert module.vbs_env_kwargs == {"action_mode": "heave_trim"}
-    lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
-    assert lines and "targets_10_60/success_rate" in lines[0]
-    res = vbs_gym.evaluate([str(out / "policy.pt")], ["nominal"], episodes=2, max_episode_steps=30)
-    assert res.rows[0]["energy_wh"] is not None
-
-
 @pytest.mark.parametrize("spec", [
     "agents/policies/ppo_mlp.zip@agents/policies/ppo_mlp_vecnormalize.pkl",
     "agents/policies/torchrl_ppo_mlp.pt",
