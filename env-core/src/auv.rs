@@ -2,7 +2,7 @@
 // Lane loops index several arrays in step so that they vectorise.
 #![allow(clippy::needless_range_loop)]
 
-use crate::hull::{DragTable, HullGeometry};
+use crate::hull::{DragIntegrals, HullGeometry};
 use crate::model::{BlockConditions, Conditions, Dynamics, Lanes, State, WaterColumn, LANES, M1, M2, Q, THETA, W, Z};
 use crate::params::{HydroPreset, Params};
 
@@ -75,7 +75,7 @@ pub struct Auv {
     /// Inverse of the 2x2 rigid-body plus added mass matrix.
     pub mass_matrix_inverse: [[f64; 2]; 2],
     /// Cumulative diameter moments for the cross-flow drag integrals.
-    pub drag: DragTable,
+    pub drag: DragIntegrals,
 }
 
 impl Auv {
@@ -92,7 +92,7 @@ impl Auv {
         let m22 = pitch_inertia - derivatives.m_qdot;
         let det = m11 * m22 - m12 * m21;
         let mass_matrix_inverse = [[m22 / det, -m12 / det], [-m21 / det, m11 / det]];
-        let drag = DragTable::new(&p.hull, geometry.cb_from_nose, p.hydrodynamics.drag_table_intervals);
+        let drag = DragIntegrals::new(&p.hull, geometry.cb_from_nose, p.hydrodynamics.drag_table_intervals);
         Auv {
             geometry,
             water: WaterColumn::new(p),

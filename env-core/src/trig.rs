@@ -97,6 +97,38 @@ pub fn sincos_turns(u: f64) -> (f64, f64) {
     quadrant(kernel_sin(r), kernel_cos(r), n)
 }
 
+// fdlibm's asin rational approximation, R(z) = pS(z) / qS(z) with asin(x) = x + x R(x^2) on
+// |x| <= 0.5, digit for digit.
+const PS0: f64 = 1.666_666_666_666_666_574_15e-1;
+const PS1: f64 = -3.255_658_186_224_009_154_05e-1;
+const PS2: f64 = 2.012_125_321_348_629_258_81e-1;
+const PS3: f64 = -4.005_553_450_067_941_140_27e-2;
+const PS4: f64 = 7.915_349_942_898_145_321_76e-4;
+const PS5: f64 = 3.479_331_075_960_211_675_70e-5;
+const QS1: f64 = -2.403_394_911_734_414_218_78;
+const QS2: f64 = 2.020_945_760_233_505_694_71;
+const QS3: f64 = -6.882_839_716_054_532_930_30e-1;
+const QS4: f64 = 7.703_815_055_590_193_527_91e-2;
+
+/// asin(u) for u in [0, 1], without branches or calls: fdlibm's rational kernel on [0, 0.5]
+/// and asin(u) = pi/2 - 2 asin(sqrt((1 - u) / 2)) above (both evaluated, one selected).
+/// Within a few ulps of libm (fdlibm's extra care near 0.5-0.975 for the last ulp is left out);
+/// NaN gives NaN.
+#[inline(always)]
+pub fn asin_unit(u: f64) -> f64 {
+    let upper = u > 0.5;
+    let z = if upper { 0.5 * (1.0 - u) } else { u * u };
+    let p = z * (PS0 + z * (PS1 + z * (PS2 + z * (PS3 + z * (PS4 + z * PS5)))));
+    let q = 1.0 + z * (QS1 + z * (QS2 + z * (QS3 + z * QS4)));
+    let v = if upper { z.sqrt() } else { u };
+    let a = v + v * (p / q);
+    if upper {
+        std::f64::consts::FRAC_PI_2 - 2.0 * a
+    } else {
+        a
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -142,5 +174,19 @@ mod tests {
             let x = (k as f64 / 10_000.0 - 0.5) * 1.5;
             assert_eq!(sincos(x), libm::sincos(x), "{x}");
         }
+    }
+
+    #[test]
+    fn asin_unit_agrees_with_libm_to_a_few_ulps() {
+        let mut worst = 0.0f64;
+        for i in 0..=100_000 {
+            let u = i as f64 / 100_000.0;
+            let (got, want) = (asin_unit(u), libm::asin(u));
+            worst = worst.max((got - want).abs() / (want.abs() * f64::EPSILON).max(f64::MIN_POSITIVE));
+        }
+        assert!(worst <= 4.0, "worst {worst} ulp");
+        assert_eq!(asin_unit(0.0), 0.0);
+        assert_eq!(asin_unit(1.0), std::f64::consts::FRAC_PI_2);
+        assert!(asin_unit(f64::NAN).is_nan());
     }
 }

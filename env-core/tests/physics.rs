@@ -4,7 +4,7 @@
 mod common;
 use common::{quiet_auv, One};
 use env_core::auv::Auv;
-use env_core::hull::radius;
+use env_core::hull::{radius, DragIntegrals};
 use env_core::linearize::nominal_conditions;
 use env_core::model::{rk4_step, State, THETA, W, Z};
 use env_core::params::{HydroPreset, Params};
@@ -249,7 +249,48 @@ fn reference_drag(p: &Params, w_r: f64, q: f64) -> (f64, f64) {
 
 #[test]
 fn drag_integrals_converge_and_match_a_brute_force_reference() {
-    let mut p = Params::auv();
+    // The default hull takes the closed-form moments; a tail exponent of 2.5 takes the table,
+    // and doubling its intervals must change the drag by little.
+    for tail_exponent in [2.0, 2.5] {
+        let mut p = Params::auv();
+        p.hull.tail_exponent = tail_exponent;
+        assert_eq!(Auv::new(&p).drag.is_closed_form(), tail_exponent == 2.0);
+        for (w, q) in [
+            (0.25, 0.0),
+            (0.2, 0.02),
+            (0.01, 0.05),
+            (-0.1, -0.01),
+            (0.0, 0.03),
+            (0.3, -0.4),
+        ] {
+            p.hydrodynamics.drag_table_intervals = Params::auv().hydrodynamics.drag_table_intervals;
+            let base = Auv::new(&p).drag_sums(w, q);
+            p.hydrodynamics.drag_table_intervals *= 2;
+            let fine = Auv::new(&p).drag_sums(w, q);
+            let reference = reference_drag(&p, w, q);
+            // Scale: the drag of the same speeds with no cancellation.
+            let scale = Auv::new(&p).drag_sums(w.abs() + 1.5 * q.abs(), 0.0).0;
+            for (got, name) in [(base, "default"), (fine, "doubled")] {
+                assert!(
+                    (got.0 - reference.0).abs() < 1e-6 * scale,
+                    "n_t {tail_exponent}, {name} force at ({w}, {q}): {got:?} vs {reference:?}"
+                );
+                assert!(
+                    (got.1 - reference.1).abs() < 1e-6 * scale,
+                    "n_t {tail_exponent}, {name} moment at ({w}, {q}): {got:?} vs {reference:?}"
+                );
+            }
+            assert!((base.0 - fine.0).abs() < 1e-4 * scale && (base.1 - fine.1).abs() < 1e-4 * scale);
+        }
+    }
+}
+
+#[test]
+fn closed_form_drag_agrees_with_the_table_on_the_default_hull() {
+    let p = Params::auv();
+    let auv = Auv::new(&p);
+    let cb = auv.geometry.cb_from_nose;
+    let table = DragIntegrals::tabulated(&p.hull, cb, 4 * p.hydrodynamics.drag_table_intervals);
     for (w, q) in [
         (0.25, 0.0),
         (0.2, 0.02),
@@ -257,32 +298,26 @@ fn drag_integrals_converge_and_match_a_brute_force_reference() {
         (-0.1, -0.01),
         (0.0, 0.03),
         (0.3, -0.4),
+        (-0.02, 0.3),
     ] {
-        p.hydrodynamics.drag_table_intervals = Params::auv().hydrodynamics.drag_table_intervals;
-        let base = Auv::new(&p).drag_sums(w, q);
-        p.hydrodynamics.drag_table_intervals *= 2;
-        let fine = Auv::new(&p).drag_sums(w, q);
-        let reference = reference_drag(&p, w, q);
-        // Scale: the drag of the same speeds with no cancellation.
-        let scale = Auv::new(&p).drag_sums(w.abs() + 1.5 * q.abs(), 0.0).0;
-        for (got, name) in [(base, "default"), (fine, "doubled")] {
-            assert!(
-                (got.0 - reference.0).abs() < 1e-6 * scale,
-                "{name} force at ({w}, {q}): {got:?} vs {reference:?}"
-            );
-            assert!(
-                (got.1 - reference.1).abs() < 1e-6 * scale,
-                "{name} moment at ({w}, {q}): {got:?} vs {reference:?}"
-            );
-        }
-        assert!((base.0 - fine.0).abs() < 1e-4 * scale && (base.1 - fine.1).abs() < 1e-4 * scale);
+        let (closed, tabulated) = (auv.drag_sums(w, q), table.integrals(w, q));
+        let scale = auv.drag_sums(w.abs() + 1.5 * q.abs(), 0.0).0;
+        assert!(
+            (closed.0 - tabulated.0).abs() < 1e-7 * scale,
+            "({w}, {q}): {closed:?} vs {tabulated:?}"
+        );
+        assert!(
+            (closed.1 - tabulated.1).abs() < 1e-7 * scale,
+            "({w}, {q}): {closed:?} vs {tabulated:?}"
+        );
     }
 }
 
 #[test]
 fn block_derivatives_equal_the_scalar_model_lane_by_lane() {
     use env_core::model::{BlockConditions, Dynamics, LANES};
-    for setup in 0..3 {
+    // Setup 3 has a hull outside the closed-form family: the drag comes from the table.
+    for setup in 0..4 {
         let mut p = quiet_auv();
         if setup > 0 {
             p.mass.trim_moment = 3.0 * setup as f64 - 4.5;
@@ -291,6 +326,9 @@ fn block_derivatives_equal_the_scalar_model_lane_by_lane() {
             p.water.pycnocline.enabled = true;
             p.water.hull_compressibility = 2e-10;
             p.hydrodynamics.surge_speed = 0.7;
+        }
+        if setup == 3 {
+            p.hull.tail_exponent = 2.5;
         }
         if setup == 2 {
             p.water.current.enabled = true;

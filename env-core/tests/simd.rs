@@ -18,9 +18,12 @@ fn scenarios() -> Vec<Params> {
     layered.water.pycnocline.enabled = true;
     layered.water.hull_compressibility = 2e-10;
     layered.hydrodynamics.surge_speed = 0.5;
+    // A hull outside the closed-form family: the drag comes from the moment table.
+    let mut tabulated = noisy.clone();
+    tabulated.hull.tail_exponent = 2.5;
     let mut buoy = Params::buoy();
     buoy.randomization.enabled = true;
-    vec![noisy, layered, buoy]
+    vec![noisy, layered, tabulated, buoy]
 }
 
 fn trajectory(p: &Params, n: usize, threads: usize, steps: usize) -> Vec<u64> {
