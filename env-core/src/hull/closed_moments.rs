@@ -45,8 +45,9 @@ pub struct ClosedMoments {
     inv_nose_length: f64,
     /// Per moment k: the weights of J_0 .. J_3, 2 R L_n binom(k, j) x_joint_fwd^(k-j) L_n^j.
     nose: [[f64; 4]; 4],
-    /// F_k at the nose tip, from the same formulas (so that a split point past the tip gives
-    /// exactly the whole-hull moments).
+    /// F_k at the tail end and at the nose tip, from the same formulas: a split point off the
+    /// hull gives these bits whether they are computed or looked up.
+    at_tail: [f64; 4],
     total: [f64; 4],
 }
 
@@ -90,8 +91,10 @@ impl ClosedMoments {
             mid,
             inv_nose_length: 1.0 / h.nose_length,
             nose,
+            at_tail: [0.0; 4],
             total: [0.0; 4],
         };
+        closed.at_tail = closed.cumulative(x_tail);
         closed.total = closed.cumulative(x_tip);
         Some(closed)
     }
@@ -99,6 +102,23 @@ impl ClosedMoments {
     /// F_k at the nose end: the whole-hull moments.
     pub fn total(&self) -> &[f64; 4] {
         &self.total
+    }
+
+    /// Whether x lies off the hull, where F_k is [`Self::off_hull`] (false for NaN).
+    #[inline(always)]
+    pub fn is_off_hull(&self, x: f64) -> bool {
+        x <= self.x_tail || x >= self.x_tip
+    }
+
+    /// F_k(x) for x off the hull: all zero behind the tail (up to rounding, as the formulas give
+    /// it), the totals ahead of the nose.
+    #[inline(always)]
+    pub fn off_hull(&self, x: f64) -> [f64; 4] {
+        if x <= self.x_tail {
+            self.at_tail
+        } else {
+            self.total
+        }
     }
 
     /// F_k(x) for k = 0..3, x clamped to the hull; branch-free so that it vectorises.
@@ -254,6 +274,31 @@ mod tests {
                 assert!((a[k] - b[k]).abs() < 1e-6, "k {k} at x {x}: {} vs {}", a[k], b[k]);
             }
         }
+    }
+
+    #[test]
+    fn off_the_hull_the_end_values_are_the_formulas_bits() {
+        let h = Params::auv().hull;
+        let cb = HullGeometry::new(&h).cb_from_nose;
+        let c = ClosedMoments::new(&h, cb).unwrap();
+        for x in [
+            -1e300,
+            -50.0,
+            cb - h.length - 1e-9,
+            cb - h.length,
+            cb,
+            cb + 1e-12,
+            3.0,
+            f64::INFINITY,
+        ] {
+            assert!(c.is_off_hull(x));
+            assert_eq!(
+                c.off_hull(x).map(f64::to_bits),
+                c.cumulative(x).map(f64::to_bits),
+                "x = {x}"
+            );
+        }
+        assert!(!c.is_off_hull(f64::NAN) && !c.is_off_hull(0.0) && !c.is_off_hull(cb - 1e-9));
     }
 
     #[test]

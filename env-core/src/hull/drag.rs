@@ -68,6 +68,7 @@ impl DragIntegrals {
     pub fn integrals(&self, w_r: f64, q: f64) -> (f64, f64) {
         let q = nonzero_pitch_rate(q);
         let lower = match self {
+            DragIntegrals::Closed(c) if c.is_off_hull(w_r / q) => c.off_hull(w_r / q),
             DragIntegrals::Closed(c) => c.cumulative(w_r / q),
             DragIntegrals::Table(t) => t.cumulative(w_r / q),
         };
@@ -82,10 +83,27 @@ impl DragIntegrals {
         let count = count.min(LANES);
         match self {
             DragIntegrals::Closed(c) => {
+                let mut qe = [0.0; LANES];
+                let mut split = [0.0; LANES];
+                let mut any_on_hull = false;
                 for l in 0..count {
-                    let qe = nonzero_pitch_rate(q[l]);
-                    let lower = c.cumulative(w_r[l] / qe);
-                    (force[l], moment[l]) = from_moments(&lower, c.total(), w_r[l], qe);
+                    qe[l] = nonzero_pitch_rate(q[l]);
+                    split[l] = w_r[l] / qe[l];
+                    any_on_hull |= !c.is_off_hull(split[l]);
+                }
+                // Most of the time the flow reverses off the hull in every lane (|w_r / q| is
+                // metres or more): then the moments are the end values, the very bits the
+                // formulas give there, without evaluating them.
+                if any_on_hull {
+                    for l in 0..count {
+                        let lower = c.cumulative(split[l]);
+                        (force[l], moment[l]) = from_moments(&lower, c.total(), w_r[l], qe[l]);
+                    }
+                } else {
+                    for l in 0..count {
+                        let lower = c.off_hull(split[l]);
+                        (force[l], moment[l]) = from_moments(&lower, c.total(), w_r[l], qe[l]);
+                    }
                 }
             }
             DragIntegrals::Table(t) => t.integrals_block(w_r, q, force, moment, count),
