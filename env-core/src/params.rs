@@ -124,8 +124,9 @@ pub struct Hydrodynamics {
     pub drag_coefficient: f64,
     /// Surge speed U (m/s), a constant; 0 is hovering with the propeller off.
     pub surge_speed: f64,
-    /// Intervals of the tabulated diameter moments behind the drag integrals (see
-    /// `hull::DragTable`); doubling it changes the drag by far less than 1e-4.
+    /// Intervals of the tabulated diameter moments behind the drag integrals of a hull outside
+    /// the closed-form family (see `hull::drag`); doubling it changes the drag by far less than
+    /// 1e-4.
     pub drag_table_intervals: usize,
 }
 
