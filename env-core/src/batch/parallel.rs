@@ -62,10 +62,15 @@ impl<'a> Chunk<'a> {
     }
 }
 
+/// Parts per thread: more parts than threads let rayon's work stealing even out a worker that
+/// runs slower (a core shared with other jobs, a frequency step), where equal halves would wait
+/// for it. Each part is still whole blocks, and the results do not depend on the split.
+const PARTS_PER_THREAD: usize = 8;
+
 /// Step a whole batch: on the calling thread, or split over the pool's threads.
 pub(crate) fn run<D: Dynamics>(k: &Kernel<'_, D>, pool: Option<&rayon::ThreadPool>, threads: usize, chunk: Chunk<'_>) {
     match pool {
-        Some(pool) if blocks_for(chunk.envs) > 1 => pool.install(|| split(k, threads, chunk)),
+        Some(pool) if blocks_for(chunk.envs) > 1 => pool.install(|| split(k, threads * PARTS_PER_THREAD, chunk)),
         _ => step_chunk(k, chunk),
     }
 }
