@@ -233,7 +233,13 @@ impl Scales {
     pub fn scale_into(&self, m: &Measured, row: &mut [f32]) {
         for (slot, &e) in row.iter_mut().zip(layout(self.vehicle)) {
             let x = m.value(e) / self.of(e);
-            *slot = if e.saturates() { x.tanh() } else { x.clamp(-1.0, 1.0) } as f32;
+            // libm's tanh, not the platform's: glibc picks its tanh/expm1 by the CPU's features,
+            // so the same binary could round differently on another machine.
+            *slot = if e.saturates() {
+                libm::tanh(x)
+            } else {
+                x.clamp(-1.0, 1.0)
+            } as f32;
         }
     }
 
@@ -289,8 +295,8 @@ mod tests {
         assert_eq!(row[5], (0.5 / s.capacity) as f32);
         // The learning entries, by hand: tanh(-3 m / 1 m), tanh(0.1 / 0.05), the action, and
         // the integral over its 100 m s limit.
-        assert_eq!(row[9], (-3.0f64).tanh() as f32);
-        assert_eq!(row[10], 2.0f64.tanh() as f32);
+        assert_eq!(row[9], libm::tanh(-3.0) as f32);
+        assert_eq!(row[10], libm::tanh(2.0) as f32);
         assert_eq!(row[11], 0.25);
         assert_eq!(row[12], -1.0);
         assert_eq!(row[13], -0.42);

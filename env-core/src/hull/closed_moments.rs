@@ -78,8 +78,8 @@ impl ClosedMoments {
                 nose[k][j] = diameter
                     * h.nose_length
                     * binomial(k, j)
-                    * x_joint_fwd.powi((k - j) as i32)
-                    * h.nose_length.powi(j as i32);
+                    * power_of(x_joint_fwd, k - j)
+                    * power_of(h.nose_length, j);
             }
         }
         let mut closed = ClosedMoments {
@@ -197,6 +197,11 @@ fn multiply(a: &[f64], b: &[f64]) -> Vec<f64> {
 /// Coefficients of (p)^n.
 fn power(p: &[f64], n: usize) -> Vec<f64> {
     (0..n).fold(vec![1.0], |acc, _| multiply(&acc, p))
+}
+
+/// x^n by repeated multiplication (`powi`'s rounding is not specified across platforms).
+fn power_of(x: f64, n: usize) -> f64 {
+    (0..n).fold(1.0, |acc, _| acc * x)
 }
 
 fn binomial(n: usize, k: usize) -> f64 {
