@@ -247,6 +247,17 @@ fn reference_drag(p: &Params, w_r: f64, q: f64) -> (f64, f64) {
     (f, m)
 }
 
+/// (relative heave velocity, pitch rate) pairs for the drag tests: no pitch rate, a split point
+/// on the hull and off it, both signs.
+const DRAG_CASES: [(f64, f64); 6] = [
+    (0.25, 0.0),
+    (0.2, 0.02),
+    (0.01, 0.05),
+    (-0.1, -0.01),
+    (0.0, 0.03),
+    (0.3, -0.4),
+];
+
 #[test]
 fn drag_integrals_converge_and_match_a_brute_force_reference() {
     // The default hull takes the closed-form moments; a tail exponent of 2.5 takes the table,
@@ -255,14 +266,7 @@ fn drag_integrals_converge_and_match_a_brute_force_reference() {
         let mut p = Params::auv();
         p.hull.tail_exponent = tail_exponent;
         assert_eq!(Auv::new(&p).drag.is_closed_form(), tail_exponent == 2.0);
-        for (w, q) in [
-            (0.25, 0.0),
-            (0.2, 0.02),
-            (0.01, 0.05),
-            (-0.1, -0.01),
-            (0.0, 0.03),
-            (0.3, -0.4),
-        ] {
+        for (w, q) in DRAG_CASES {
             p.hydrodynamics.drag_table_intervals = Params::auv().hydrodynamics.drag_table_intervals;
             let base = Auv::new(&p).drag_sums(w, q);
             p.hydrodynamics.drag_table_intervals *= 2;
@@ -291,15 +295,7 @@ fn closed_form_drag_agrees_with_the_table_on_the_default_hull() {
     let auv = Auv::new(&p);
     let cb = auv.geometry.cb_from_nose;
     let table = DragIntegrals::tabulated(&p.hull, cb, 4 * p.hydrodynamics.drag_table_intervals);
-    for (w, q) in [
-        (0.25, 0.0),
-        (0.2, 0.02),
-        (0.01, 0.05),
-        (-0.1, -0.01),
-        (0.0, 0.03),
-        (0.3, -0.4),
-        (-0.02, 0.3),
-    ] {
+    for (w, q) in DRAG_CASES.into_iter().chain([(-0.02, 0.3)]) {
         let (closed, tabulated) = (auv.drag_sums(w, q), table.integrals(w, q));
         let scale = auv.drag_sums(w.abs() + 1.5 * q.abs(), 0.0).0;
         assert!(

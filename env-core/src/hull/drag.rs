@@ -67,10 +67,11 @@ impl DragIntegrals {
     #[inline(always)]
     pub fn integrals(&self, w_r: f64, q: f64) -> (f64, f64) {
         let q = nonzero_pitch_rate(q);
+        let split = w_r / q;
         let lower = match self {
-            DragIntegrals::Closed(c) if c.is_off_hull(w_r / q) => c.off_hull(w_r / q),
-            DragIntegrals::Closed(c) => c.cumulative(w_r / q),
-            DragIntegrals::Table(t) => t.cumulative(w_r / q),
+            DragIntegrals::Closed(c) if c.is_off_hull(split) => c.off_hull(split),
+            DragIntegrals::Closed(c) => c.cumulative(split),
+            DragIntegrals::Table(t) => t.cumulative(split),
         };
         from_moments(&lower, self.total(), w_r, q)
     }
@@ -94,6 +95,8 @@ impl DragIntegrals {
                 // Most of the time the flow reverses off the hull in every lane (|w_r / q| is
                 // metres or more): then the moments are the end values, the very bits the
                 // formulas give there, without evaluating them.
+                // Two loops on purpose: one shared helper taking the moments as a closure ran
+                // the whole stepper at 0.55x (measured), the lane loop no longer vectorised.
                 if any_on_hull {
                     for l in 0..count {
                         let lower = c.cumulative(split[l]);

@@ -77,6 +77,13 @@ impl MomentTable {
         // more intervals, checked by the parameter validation), so j and j + 1 are in bounds.
         // Unchecked indexing keeps panics out of the lane loop, which is what lets it vectorise.
         let (n0, n1) = unsafe { (self.nodes.get_unchecked(j), self.nodes.get_unchecked(j + 1)) };
+        self.hermite(n0, n1, t)
+    }
+
+    /// The cubic Hermite interpolant between nodes `n0` and `n1` at the fraction t of the
+    /// interval.
+    #[inline(always)]
+    fn hermite(&self, n0: &[f64; 8], n1: &[f64; 8], t: f64) -> [f64; 4] {
         let t2 = t * t;
         let t3 = t2 * t;
         let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
@@ -121,17 +128,7 @@ impl MomentTable {
                     self.nodes.get_unchecked(j[l] as usize + 1),
                 )
             };
-            let t = u[l] - j[l] as f64;
-            let t2 = t * t;
-            let t3 = t2 * t;
-            let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-            let h10 = (t3 - 2.0 * t2 + t) * self.step;
-            let h01 = -2.0 * t3 + 3.0 * t2;
-            let h11 = (t3 - t2) * self.step;
-            let mut lower = [0.0; 4];
-            for k in 0..4 {
-                lower[k] = h00 * n0[k] + h10 * n0[4 + k] + h01 * n1[k] + h11 * n1[4 + k];
-            }
+            let lower = self.hermite(n0, n1, u[l] - j[l] as f64);
             (force[l], moment[l]) = from_moments(&lower, &self.total, w_r[l], qe[l]);
         }
     }
