@@ -6,8 +6,11 @@
 use crate::model::{State, M1, M2, Q, THETA, W, Z};
 use crate::pump::PumpState;
 
-/// Lanes per block.
-pub const BLOCK: usize = 16;
+/// Lanes per block. The RK4 stages are long dependency chains (sincos, a division, asin and
+/// sqrt in the drag, then the next stage), so a lane loop is bound by latency unless it has
+/// several independent vectors to interleave: 32 lanes (four AVX-512 registers per field) ran
+/// 1.12x the 16 lanes before it at 4096 environments, 64 ran 0.96x of 32 (BENCHMARKS.md).
+pub const BLOCK: usize = 32;
 
 macro_rules! lane_fields {
     ($($name:ident),* $(,)?) => {

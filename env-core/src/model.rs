@@ -107,7 +107,7 @@ pub const LANES: usize = crate::layout::BLOCK;
 pub type Lanes = [f64; LANES];
 
 /// [`Conditions`] of each lane of a block.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BlockConditions {
     pub drag_coefficient: Lanes,
     pub cg_z: Lanes,
@@ -117,6 +117,23 @@ pub struct BlockConditions {
     pub current_omega: Lanes,
     pub current_phase: Lanes,
     pub released_mass: Lanes,
+}
+
+impl Default for BlockConditions {
+    // By hand: `Default` is derived for arrays of up to 32 values only.
+    fn default() -> Self {
+        let zero = [0.0; LANES];
+        BlockConditions {
+            drag_coefficient: zero,
+            cg_z: zero,
+            trim_mass: zero,
+            water_density: zero,
+            current_amplitude: zero,
+            current_omega: zero,
+            current_phase: zero,
+            released_mass: zero,
+        }
+    }
 }
 
 impl BlockConditions {

@@ -71,6 +71,15 @@ pub const BUOY: [Entry; 9] = [
     DepthErrorIntegral,
 ];
 
+/// `row[i] = scale_entry(layout[i])` for each listed index: the indices must be those of the
+/// layout, which the arrays' types check (an index past the end does not compile, and a missing
+/// one fails the `every_entry_is_written` test).
+macro_rules! unrolled {
+    ($scales:ident, $m:ident, $row:ident, $layout:ident, $($i:literal)*) => {
+        $($row[$i] = $scales.scale_entry($layout[$i], $m);)*
+    };
+}
+
 /// Observation length of the AUV.
 pub const AUV_OBS_DIM: usize = AUV.len();
 /// Observation length of the buoy.
@@ -231,16 +240,33 @@ impl Scales {
     /// ratio), as f32, into `row`.
     #[inline]
     pub fn scale_into(&self, m: &Measured, row: &mut [f32]) {
-        for (slot, &e) in row.iter_mut().zip(layout(self.vehicle)) {
-            let x = m.value(e) / self.of(e);
-            // libm's tanh, not the platform's: glibc picks its tanh/expm1 by the CPU's features,
-            // so the same binary could round differently on another machine.
-            *slot = if e.saturates() {
-                libm::tanh(x)
-            } else {
-                x.clamp(-1.0, 1.0)
-            } as f32;
+        // Unrolled per vehicle over its constant layout, so that each entry's match is resolved
+        // at compile time: a loop over `layout(vehicle)` evaluated both matches at run time for
+        // every entry of every row.
+        match self.vehicle {
+            Vehicle::Auv => {
+                let row: &mut [f32; AUV_OBS_DIM] = (&mut row[..AUV_OBS_DIM]).try_into().unwrap();
+                unrolled!(self, m, row, AUV, 0 1 2 3 4 5 6 7 8 9 10 11 12 13);
+            }
+            Vehicle::Buoy => {
+                let row: &mut [f32; BUOY_OBS_DIM] = (&mut row[..BUOY_OBS_DIM]).try_into().unwrap();
+                unrolled!(self, m, row, BUOY, 0 1 2 3 4 5 6 7 8);
+            }
         }
+    }
+
+    /// One entry divided by its scale and clipped to [-1, 1] (the fine entries: tanh of the
+    /// ratio), as f32.
+    #[inline(always)]
+    fn scale_entry(&self, e: Entry, m: &Measured) -> f32 {
+        let x = m.value(e) / self.of(e);
+        // libm's tanh, not the platform's: glibc picks its tanh/expm1 by the CPU's features,
+        // so the same binary could round differently on another machine.
+        (if e.saturates() {
+            libm::tanh(x)
+        } else {
+            x.clamp(-1.0, 1.0)
+        }) as f32
     }
 
     /// Undo [`Scales::scale_into`] on one row (values the env clipped at ±1 stay clipped;
@@ -304,6 +330,39 @@ mod tests {
         for e in AUV.into_iter().filter(|e| !e.saturates()) {
             let (a, b) = (back.value(e), m.value(e));
             assert!((a - b).abs() <= 1e-6 * s.of(e), "{e:?}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn every_entry_is_written() {
+        // The unrolled rows against the layouts entry by entry, with a distinct value per entry
+        // and a row that starts as NaN, so a missing or misplaced index shows.
+        for p in [Params::auv(), Params::buoy()] {
+            let s = Scales::new(&p);
+            let m = Measured {
+                depth_error: -0.3,
+                readings: Readings {
+                    depth: 41.0,
+                    heave_velocity: 0.02,
+                    pitch: 0.07,
+                    pitch_rate: -0.004,
+                    ballast: [0.6, -0.9],
+                    pump_flow: [0.011, -0.017],
+                },
+                last_command: [0.125, -0.5],
+                depth_error_integral: 7.0,
+            };
+            let layout = layout(p.vehicle);
+            let mut row = vec![f32::NAN; layout.len()];
+            s.scale_into(&m, &mut row);
+            for (i, &e) in layout.iter().enumerate() {
+                assert_eq!(
+                    row[i].to_bits(),
+                    s.scale_entry(e, &m).to_bits(),
+                    "{:?} entry {i}",
+                    p.vehicle
+                );
+            }
         }
     }
 

@@ -4,6 +4,7 @@
 
 use env_core::batch::dispatch::detected_simd;
 use env_core::batch::{force_portable_kernel, simd, Simd};
+use env_core::layout::BLOCK;
 use env_core::{BatchEnv, Params, StepOutput};
 
 fn scenarios() -> Vec<Params> {
@@ -83,12 +84,12 @@ fn every_kernel_gives_the_same_bits() {
 }
 
 /// Blocks with one or two running lanes take the scalar path, full blocks the vector kernel:
-/// environment i of a batch of 18 (a full block, then a block of two) steps exactly as a lone
-/// environment seeded with seed + i.
+/// environment i of a batch of BLOCK + 2 (a full block, then a block of two) steps exactly as a
+/// lone environment seeded with seed + i.
 #[test]
 fn lone_lanes_and_full_blocks_agree() {
     for p in scenarios() {
-        let n = 18;
+        let n = BLOCK + 2;
         let per_env = |bits: &[u64], n: usize, i: usize, steps: usize, env: &BatchEnv| -> Vec<u64> {
             // Rows of environment i out of a trajectory of n environments.
             let dim = env.obs_dim();
@@ -114,7 +115,7 @@ fn lone_lanes_and_full_blocks_agree() {
         let steps = 60;
         let batch = trajectory_seeded(&p, n, 7, steps, n);
         let shape = BatchEnv::new(p.clone(), 1, 0).unwrap();
-        for i in [0, 5, 15, 16, 17] {
+        for i in [0, 5, BLOCK - 1, BLOCK, BLOCK + 1] {
             let lone = trajectory_seeded(&p, 1, 7 + i as u64, steps, n);
             assert!(
                 per_env(&batch, n, i, steps, &shape) == lone,

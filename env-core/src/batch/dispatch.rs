@@ -15,7 +15,7 @@ pub enum Simd {
     Portable,
     /// 256-bit vectors (x86-64 AVX2).
     Avx2,
-    /// 512-bit vectors (x86-64 AVX-512F): a 16-lane block is two registers per field.
+    /// 512-bit vectors (x86-64 AVX-512F): a 32-lane block is four registers per field.
     Avx512,
 }
 

@@ -120,7 +120,7 @@ struct Advanced {
 /// advances together (the RK4 loops run over lanes); pumps, sensors and outputs go lane by lane.
 #[inline(always)]
 fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, run: &[bool; BLOCK]) {
-    // One or two environments: the scalar path, which skips the 16-lane arrays.
+    // One or two environments: the scalar path, which skips the block-wide arrays.
     if run.iter().filter(|&&r| r).count() <= SCALAR_LANES {
         for l in 0..BLOCK {
             if run[l] {
@@ -256,7 +256,7 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
 
 /// One control step of lane `l` of block `b` alone, with the scalar model: the same arithmetic
 /// as the block path (the block derivatives equal the scalar ones bit for bit, and
-/// [`rk4_block_from`] is [`rk4_step_from`] lane by lane), without the block's 16-lane arrays.
+/// [`rk4_block_from`] is [`rk4_step_from`] lane by lane), without the block-wide arrays.
 /// For blocks with one or two running lanes (a single environment, the last block of a batch, a
 /// masked step).
 #[inline(always)]
