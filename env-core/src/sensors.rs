@@ -79,8 +79,10 @@ pub fn reading_normals_block(rngs: &mut [Stream], run: &[bool; LANES], s: &Senso
             }
         }
     }
+    // Only the block's environments (a batch smaller than a block has fewer).
+    let lanes = rngs.len().min(LANES);
     for k in 0..4 {
-        for l in 0..LANES {
+        for l in 0..lanes {
             (out[2 * k][l], out[2 * k + 1][l]) = box_muller(u[2 * k][l], u[2 * k + 1][l]);
         }
     }
