@@ -32,7 +32,10 @@ macro_rules! lane_fields {
         }
 
         impl Lane {
-            #[inline]
+            // Always inlined: the extension's build kept it as a call in the block kernel (5 % of
+            // its samples, the struct returned through memory) where the example's inlined it.
+            // The time gained was within noise (1.02x), the code is the same in both now.
+            #[inline(always)]
             pub fn load(block: &[f64], lane: usize) -> Lane {
                 let mut k = 0usize;
                 $(
@@ -43,7 +46,7 @@ macro_rules! lane_fields {
                 Lane { $($name,)* }
             }
 
-            #[inline]
+            #[inline(always)]
             pub fn store(&self, block: &mut [f64], lane: usize) {
                 let mut k = 0usize;
                 $(

@@ -170,12 +170,19 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
     def _reset_rows(self, mask: np.ndarray, seeds: list[int | None] | None = None, targets=None):
         obs, info = self._core.reset(mask, seeds, target_depths=targets)
         self._autoreset[mask] = False
-        if self._last_info is None:
-            self._last_info = {k: v.copy() for k, v in info.items()}
-        else:
-            for k in _common.INFO_KEYS:
-                self._last_info[k][mask] = info[k][mask]
+        if self.render_mode is not None:
+            if self._last_info is None:
+                self._last_info = {k: v.copy() for k, v in info.items()}
+            else:
+                for k in _common.INFO_KEYS:
+                    self._last_info[k][mask] = info[k][mask]
         return obs, info
+
+    def _keep_info(self, info: dict[str, Any]) -> None:
+        # What render() draws; a copy, since the caller may change the arrays it was given. Only
+        # with a render mode: the copies cost 0.3 ms a step at 4096 environments.
+        if self.render_mode is not None:
+            self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
 
     # -- Gymnasium API -------------------------------------------------------------------------
 
@@ -288,7 +295,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             else:
                 obs, reward, terminated, truncated, info = self._core.step(actions)
                 faults = self._core.faults()
-            self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
+            self._keep_info(info)
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)
         elif mode == AutoresetMode.SAME_STEP:
@@ -318,7 +325,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                     final_info["_non_finite"] = faults.copy()
                 out_info["final_info"] = final_info
                 out_info["_final_info"] = done.copy()
-            self._last_info = {k: out_info[k].copy() for k in _common.INFO_KEYS}
+            self._keep_info(out_info)
             self._autoreset = done
         else:  # DISABLED
             if self._autoreset.any():
@@ -329,7 +336,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                 )
             obs, reward, terminated, truncated, info = self._core.step(actions)
             faults = self._core.faults()
-            self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
+            self._keep_info(info)
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)
         if faults.any() and mode != AutoresetMode.SAME_STEP:
