@@ -299,10 +299,9 @@ mod tests {
         assert_eq!(layout(Vehicle::Buoy).len(), 9);
     }
 
-    #[test]
-    fn scale_then_unscale_returns_the_reading_within_f32_rounding() {
-        let s = Scales::new(&Params::auv());
-        let m = Measured {
+    /// A reading with a different value in every entry.
+    fn sample() -> Measured {
+        Measured {
             depth_error: -3.0,
             readings: Readings {
                 depth: 57.0,
@@ -314,7 +313,13 @@ mod tests {
             },
             last_command: [0.25, -1.0],
             depth_error_integral: -42.0,
-        };
+        }
+    }
+
+    #[test]
+    fn scale_then_unscale_returns_the_reading_within_f32_rounding() {
+        let s = Scales::new(&Params::auv());
+        let m = sample();
         let mut row = [0.0f32; AUV_OBS_DIM];
         s.scale_into(&m, &mut row);
         assert_eq!(row[0], (-3.0 / 100.0) as f32);
@@ -337,21 +342,9 @@ mod tests {
     fn every_entry_is_written() {
         // The unrolled rows against the layouts entry by entry, with a distinct value per entry
         // and a row that starts as NaN, so a missing or misplaced index shows.
+        let m = sample();
         for p in [Params::auv(), Params::buoy()] {
             let s = Scales::new(&p);
-            let m = Measured {
-                depth_error: -0.3,
-                readings: Readings {
-                    depth: 41.0,
-                    heave_velocity: 0.02,
-                    pitch: 0.07,
-                    pitch_rate: -0.004,
-                    ballast: [0.6, -0.9],
-                    pump_flow: [0.011, -0.017],
-                },
-                last_command: [0.125, -0.5],
-                depth_error_integral: 7.0,
-            };
             let layout = layout(p.vehicle);
             let mut row = vec![f32::NAN; layout.len()];
             s.scale_into(&m, &mut row);
