@@ -209,3 +209,52 @@ def test_time_limit_and_core_truncate_on_the_same_step(env_id):
         assert not term and not term_b
         assert trunc == trunc_b == (t == horizon), (t, trunc, trunc_b)
     assert bare.max_episode_steps == horizon
+
+
+def test_next_step_autoreset_ignores_the_actions_of_the_environments_it_resets():
+    # As in SyncVectorEnv, whose sub-environment never sees the action of the step that resets
+    # it: a NaN there is not an error, given as an array or as a list; elsewhere it is.
+    n = 4
+    native, sync = VBSHoverVectorEnv(n, **SHORT), _sync(VBSHoverEnv, SHORT, n, AutoresetMode.NEXT_STEP)
+    assert_same(native.reset(seed=5), sync.reset(seed=5))
+    actions = action_sequence(80, n, 2, seed=3, bias=[0.9, -0.9, 0.9, 0.2])
+    resets = 0
+    for t in range(80):
+        a = actions[t].copy()
+        ending = native._autoreset.copy()
+        a[ending] = np.nan
+        resets += int(ending.sum())
+        out = native.step(a.tolist() if t % 2 else a)
+        assert_same(out, sync.step(actions[t]), f"step {t}")
+    assert resets > 0
+    bad = actions[0].copy()
+    bad[~native._autoreset] = np.nan
+    with pytest.raises(vbs_gym.ActionError):
+        native.step(bad)
+
+
+def test_core_step_autoreset_equals_step_then_reset_and_checks_its_mask():
+    n = 6
+    fused, twin = vbs_gym._core.BatchEnv(num_envs=n, seed=3), vbs_gym._core.BatchEnv(num_envs=n, seed=3)
+    fused.reset()
+    twin.reset()
+    reset = np.array([True, False, False, True, True, False])
+    actions = action_sequence(1, n, 2, seed=2)[0]
+    obs, reward, term, trunc, info, faults = fused.step_autoreset(actions, reset)
+    t_obs, t_reward, t_term, t_trunc, t_info = twin.step(actions, ~reset)
+    r_obs, r_info = twin.reset(reset)
+    t_obs[reset] = r_obs[reset]
+    for k in t_info:
+        t_info[k][reset] = r_info[k][reset]
+    t_reward[reset], t_term[reset], t_trunc[reset] = 0.0, False, False
+    assert_same((obs, reward, term, trunc, info, faults), (t_obs, t_reward, t_term, t_trunc, t_info, twin.faults()))
+    assert_same(fused.observations(), twin.observations())
+    before = fused.snapshot()
+    for mask, exc in [
+        (reset[:5], vbs_gym.ShapeError),
+        (reset.astype(np.int64), vbs_gym.DTypeError),
+        ([1, 0, 0, 1, 1, 0], vbs_gym.DTypeError),
+    ]:
+        with pytest.raises(exc):
+            fused.step_autoreset(actions, mask)
+    assert fused.snapshot() == before

@@ -118,6 +118,25 @@ impl Shared {
         Ok(i)
     }
 
+    /// A step's `(obs, reward, terminated, truncated, info)` as fresh NumPy arrays.
+    fn step_items<'py>(&self, py: Python<'py>, mut out: StepOutput) -> VbsResult<[Bound<'py, PyAny>; 5]> {
+        let info = self.info_dict(py, out.take_info())?;
+        let StepOutput {
+            obs,
+            reward,
+            terminated,
+            truncated,
+            ..
+        } = out;
+        Ok([
+            self.obs_array(py, obs).into_any(),
+            PyArray1::from_vec(py, reward).into_any(),
+            PyArray1::from_vec(py, terminated).into_any(),
+            PyArray1::from_vec(py, truncated).into_any(),
+            info.into_any(),
+        ])
+    }
+
     /// The info dict of a step's (or a reset's) info columns, per-tank ones as (n, tanks).
     fn info_dict<'py>(
         &self,
@@ -256,21 +275,36 @@ impl BatchEnv {
         let inner = &mut g.inner;
         py.detach(|| catch(|| inner.step_where(&actions, active.as_deref(), out.buffers())))?;
         g.obs.copy_from_slice(&out.obs);
-        let info = g.info_dict(py, out.take_info())?;
-        let StepOutput {
-            obs,
-            reward,
-            terminated,
-            truncated,
-            ..
-        } = out;
-        let items: [Bound<'py, PyAny>; 5] = [
-            g.obs_array(py, obs).into_any(),
-            PyArray1::from_vec(py, reward).into_any(),
-            PyArray1::from_vec(py, terminated).into_any(),
-            PyArray1::from_vec(py, truncated).into_any(),
-            info.into_any(),
-        ];
+        Ok(PyTuple::new(py, g.step_items(py, out)?)?)
+    }
+
+    /// One step of Gymnasium's next-step autoreset in one call: the environments where `reset`
+    /// (a bool array or list of num_envs; all False is fine) is set start a new episode
+    /// instead of stepping, as `reset(reset)` would start them, and their actions are ignored
+    /// (NaN included); the others step under `actions` as `step` does. Returns `(obs, reward,
+    /// terminated, truncated, info, faults)`: every row filled (a reset row: its first
+    /// observation, its reset info, reward 0, neither terminated nor truncated) and `faults()`
+    /// after the step. The same bits as `step(actions, ~reset)` followed by `reset(reset)`.
+    #[allow(clippy::type_complexity)]
+    fn step_autoreset<'py>(
+        &self,
+        py: Python<'py>,
+        actions: &Bound<'py, PyAny>,
+        reset: &Bound<'py, PyAny>,
+    ) -> VbsResult<Bound<'py, PyTuple>> {
+        let n = self.num_envs;
+        let actions = convert::actions(actions, n, self.tanks)?;
+        let reset = convert::autoreset(reset, n)?;
+        let mut g = self.lock()?;
+        // Every row is written, so the outputs need no copy of the latest observations.
+        let mut out = StepOutput::new(&g.inner);
+        let inner = &mut g.inner;
+        py.detach(|| catch(|| inner.step_autoreset(&actions, &reset, out.buffers())))?;
+        g.obs.copy_from_slice(&out.obs);
+        let mut faults = vec![false; n];
+        g.inner.faults(&mut faults)?;
+        let mut items = g.step_items(py, out)?.to_vec();
+        items.push(PyArray1::from_vec(py, faults).into_any());
         Ok(PyTuple::new(py, items)?)
     }
 

@@ -196,6 +196,11 @@ pub fn active(obj: &Bound<'_, PyAny>, n: usize) -> VbsResult<Vec<bool>> {
     flags(obj, n, "active")
 }
 
+/// The environments a next-step autoreset starts anew (any pattern, all False included).
+pub fn autoreset(obj: &Bound<'_, PyAny>, n: usize) -> VbsResult<Vec<bool>> {
+    flags(obj, n, "reset")
+}
+
 fn flags(obj: &Bound<'_, PyAny>, n: usize, what: &str) -> VbsResult<Vec<bool>> {
     let mask: Vec<bool> = if let Ok(arr) = obj.cast::<PyUntypedArray>() {
         if arr.dtype().kind() != b'b' {

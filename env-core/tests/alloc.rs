@@ -1,4 +1,4 @@
-//! The step allocates nothing (a counting global allocator watches it).
+//! The step (and the autoreset step) allocates nothing (a counting global allocator watches it).
 
 use env_core::{BatchEnv, Params, StepOutput};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -38,5 +38,19 @@ fn step_allocates_nothing() {
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert_eq!(after - before, 0, "{} allocations in 50 steps", after - before);
+        // The next-step autoreset's fused step, resets included.
+        let reset: Vec<bool> = (0..n).map(|i| i % 7 == 0).collect();
+        env.step_autoreset(&actions, &reset, out.buffers()).unwrap();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for _ in 0..50 {
+            env.step_autoreset(&actions, &reset, out.buffers()).unwrap();
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(
+            after - before,
+            0,
+            "{} allocations in 50 autoreset steps",
+            after - before
+        );
     }
 }

@@ -194,3 +194,118 @@ fn a_masked_step_leaves_inactive_environments_and_their_rows_untouched() {
         .step_where(&actions(n, 0), Some(&[true; 3]), out_m.buffers())
         .is_err());
 }
+
+/// Every output of a step as bits, row-major per output.
+fn output_bits(out: &StepOutput) -> Vec<u64> {
+    let mut bits: Vec<u64> = out.obs.iter().map(|x| x.to_bits() as u64).collect();
+    bits.extend(out.reward.iter().map(|x| x.to_bits()));
+    bits.extend(out.terminated.iter().chain(&out.truncated).map(|&b| b as u64));
+    let mut o = out.clone();
+    for c in o.take_info() {
+        bits.extend(c.values.iter().map(|x| x.to_bits()));
+    }
+    bits
+}
+
+/// The snapshot (state, streams, parameters) but for the thread count.
+fn without_threads(env: &BatchEnv) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(&env.snapshot()).unwrap();
+    v.as_object_mut().unwrap().remove("threads");
+    v
+}
+
+#[test]
+fn step_autoreset_equals_a_masked_step_then_a_reset_for_any_thread_count() {
+    let n = 70; // two full blocks of 32 and a partial one
+    let seeds: Vec<Option<u64>> = (0..n as u64).map(|i| Some(7 + 3 * i)).collect();
+    let make = |threads| {
+        let mut env = BatchEnv::new(noisy_params(), n, 0).unwrap();
+        env.set_threads(threads).unwrap();
+        let mut obs = vec![0.0; n * env.obs_dim()];
+        env.reset(&vec![true; n], &seeds, &mut obs).unwrap();
+        env
+    };
+    for threads in [1, 2, 3] {
+        let (mut fused, mut twin) = (make(threads), make(1));
+        let mut out_f = StepOutput::new(&fused);
+        let mut out_t = StepOutput::new(&twin);
+        let mut obs_t = vec![0.0; n * twin.obs_dim()];
+        for k in 0..25 {
+            // Masks of every shape: none, a few lanes, whole blocks, all but one, all.
+            let reset: Vec<bool> = match k % 5 {
+                0 => vec![false; n],
+                1 => (0..n).map(|i| (i * 5 + k) % 11 == 0).collect(),
+                2 => (0..n).map(|i| i < 32 || i % 2 == 0).collect(),
+                3 => (0..n).map(|i| i != 40).collect(),
+                _ => vec![true; n],
+            };
+            let mut a = actions(n, k);
+            // The actions of the environments being reset are ignored, NaN included.
+            for i in (0..n).filter(|&i| reset[i]) {
+                a[2 * i] = f64::NAN;
+            }
+            // A sentinel in every output: the fused step must write every row.
+            out_f.obs.iter_mut().for_each(|x| *x = f32::NAN);
+            out_f.reward.iter_mut().for_each(|x| *x = f64::NAN);
+            out_f.terminated.iter_mut().for_each(|x| *x = true);
+            out_f.truncated.iter_mut().for_each(|x| *x = true);
+            out_f
+                .depth
+                .iter_mut()
+                .chain(out_f.reward_termination.iter_mut())
+                .for_each(|x| *x = f64::NAN);
+            fused.step_autoreset(&a, &reset, out_f.buffers()).unwrap();
+
+            let stepping: Vec<bool> = reset.iter().map(|r| !r).collect();
+            let mut a_t = a.clone();
+            a_t.iter_mut().filter(|x| x.is_nan()).for_each(|x| *x = 0.0);
+            twin.step_where(&a_t, Some(&stepping), out_t.buffers()).unwrap();
+            twin.reset(&reset, &vec![None; n], &mut obs_t).unwrap();
+            let mut info_t = StepOutput::new(&twin);
+            twin.reset_info(&reset, info_t.buffers()).unwrap();
+            let d = twin.obs_dim();
+            for i in (0..n).filter(|&i| reset[i]) {
+                out_t.obs[d * i..d * (i + 1)].copy_from_slice(&obs_t[d * i..d * (i + 1)]);
+                out_t.reward[i] = 0.0;
+                out_t.terminated[i] = false;
+                out_t.truncated[i] = false;
+            }
+            let mut merged = output_bits(&out_t);
+            let reset_rows = output_bits(&info_t);
+            // The info columns of the reset rows come from reset_info.
+            let head = n * d + 3 * n;
+            let mut off = head;
+            for c in StepOutput::new(&twin).take_info() {
+                let width = c.values.len() / n;
+                for i in (0..n).filter(|&i| reset[i]) {
+                    for w in 0..width {
+                        merged[off + i * width + w] = reset_rows[off + i * width + w];
+                    }
+                }
+                off += c.values.len();
+            }
+            assert_eq!(output_bits(&out_f), merged, "threads {threads}, step {k}");
+            assert_eq!(
+                without_threads(&fused),
+                without_threads(&twin),
+                "threads {threads}, step {k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn step_autoreset_refuses_bad_input_and_changes_nothing() {
+    let n = 5;
+    let mut env = BatchEnv::new(noisy_params(), n, 1).unwrap();
+    let mut out = StepOutput::new(&env);
+    let before = env.snapshot();
+    let mut a = actions(n, 0);
+    a[5] = f64::NAN; // environment 2, stepped
+    let reset = [true, false, false, true, false];
+    let e = env.step_autoreset(&a, &reset, out.buffers()).unwrap_err();
+    assert!(e.to_string().contains("environment 2"), "{e}");
+    assert!(env.step_autoreset(&actions(n, 0), &reset[..4], out.buffers()).is_err());
+    assert!(env.step_autoreset(&actions(n, 0)[..9], &reset, out.buffers()).is_err());
+    assert_eq!(env.snapshot(), before, "a refused step must not touch the state");
+}

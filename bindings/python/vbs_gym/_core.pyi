@@ -78,6 +78,21 @@ class BatchEnv:
         npt.NDArray[np.bool_],
         _Info,
     ]: ...
+    def step_autoreset(
+        self, actions: _Actions, reset: _Mask
+    ) -> tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        _Info,
+        npt.NDArray[np.bool_],
+    ]:
+        """Gymnasium's next-step autoreset in one call: the environments where ``reset`` is set
+        start a new episode (their actions ignored), the others step. Returns ``(obs, reward,
+        terminated, truncated, info, faults)``; the same bits as ``step(actions, ~reset)`` then
+        ``reset(reset)``."""
+        ...
     def faults(self) -> npt.NDArray[np.bool_]: ...
     def observations(self) -> npt.NDArray[np.float32]: ...
     def state(self, i: int) -> npt.NDArray[np.float64]: ...

@@ -277,24 +277,10 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         all_true = np.ones(n, dtype=np.bool_)
         actions = as_float_action(actions)
         if mode == AutoresetMode.NEXT_STEP:
-            ar = self._autoreset.copy()
-            if ar.any():
-                if isinstance(actions, np.ndarray) and actions.dtype.kind == "f" and actions.shape[:1] == (n,):
-                    # The environments being reset ignore their action (as SyncVectorEnv does).
-                    actions = actions.copy()
-                    actions[ar] = 0.0
-                obs, reward, terminated, truncated, info = self._core.step(actions, ~ar)
-                faults = self._core.faults() & ~ar
-                r_obs, r_info = self._core.reset(ar, None)
-                obs[ar] = r_obs[ar]
-                for k in _common.INFO_KEYS:
-                    info[k][ar] = r_info[k][ar]
-                reward[ar] = 0.0
-                terminated[ar] = False
-                truncated[ar] = False
-            else:
-                obs, reward, terminated, truncated, info = self._core.step(actions)
-                faults = self._core.faults()
+            # One core call: the environments that ended at the last step start a new episode
+            # and ignore their action (as in SyncVectorEnv), the others step; their faults
+            # come back with it (a reset clears an environment's flag).
+            obs, reward, terminated, truncated, info, faults = self._core.step_autoreset(actions, self._autoreset)
             self._keep_info(info)
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)

@@ -1,13 +1,13 @@
 //! What an episode draws once at its reset (target, randomised vehicle and water, current,
-//! payload, sensor errors), kept in the lane as [`EpisodeDraws`], and the observation row built
-//! from a lane.
+//! payload, sensor errors), kept in the lane as [`EpisodeDraws`], the start of an episode
+//! ([`start_episode`]) and the observation row built from a lane.
 
 use crate::layout::Lane;
 use crate::model::Conditions;
 use crate::observation::{Measured, Scales};
 use crate::params::{ObservationMode, Params, Vehicle};
 use crate::rng::{self, Stream};
-use crate::sensors::{self, Biases, Readings};
+use crate::sensors::{self, Biases, Readings, Truth};
 
 /// The per-episode draws of one environment.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -138,6 +138,28 @@ impl EpisodeDraws {
 pub(crate) fn fresh_lane(p: &Params, rng: &mut Stream) -> Lane {
     let mut lane = Lane::default();
     EpisodeDraws::draw(p, rng).store(&mut lane);
+    lane
+}
+
+/// A new episode for one environment, as a reset starts it: a [`fresh_lane`] (with `target`, if
+/// given, as its target depth), its first sensor readings at rest and its first observation
+/// row. Used by `BatchEnv::reset_to` and by the step kernel's autoreset, so both give the same
+/// bits.
+pub(crate) fn start_episode(
+    p: &Params,
+    scales: &Scales,
+    rng: &mut Stream,
+    target: Option<f64>,
+    row: &mut [f32],
+) -> Lane {
+    let mut lane = fresh_lane(p, rng);
+    if let Some(z) = target {
+        lane.target_depth = z;
+    }
+    let draws = EpisodeDraws::of(&lane);
+    let readings = sensors::read(rng, &p.sensors, draws.noise_scale, &draws.biases, &Truth::default());
+    note_readings(p, &mut lane, &readings, false);
+    write_obs(p, scales, &lane, &readings, row);
     lane
 }
 

@@ -5,7 +5,7 @@
 // Lane loops index several arrays in step so that they vectorise.
 #![allow(clippy::needless_range_loop)]
 
-use super::episode::{note_readings, write_obs, EpisodeDraws};
+use super::episode::{note_readings, start_episode, write_obs, EpisodeDraws};
 use super::output::{write_info, Dims, StepAccount, StepBuffers};
 use super::parallel::Chunk;
 use crate::layout::{Lane, BLOCK, BLOCK_LEN};
@@ -98,10 +98,40 @@ pub(crate) fn step_chunk_inline<D: Dynamics>(k: &Kernel<'_, D>, mut chunk: Chunk
         let lanes = (n - first).min(BLOCK);
         let mut run = [false; BLOCK];
         for (l, r) in run.iter_mut().enumerate().take(lanes) {
-            *r = chunk.active.is_none_or(|m| m[first + l]);
+            *r = chunk.active.is_none_or(|m| m[first + l]) && !chunk.reset.is_some_and(|m| m[first + l]);
         }
         step_block(k, &mut chunk, b, &run);
+        if let Some(reset) = chunk.reset {
+            for l in 0..lanes {
+                if reset[first + l] {
+                    reset_lane(k, &mut chunk, b, l);
+                }
+            }
+        }
     }
+}
+
+/// Start a new episode in lane `l` of block `b` instead of stepping it (the next-step
+/// autoreset): what `BatchEnv::reset` does for it with no seed (its stream continues), and its
+/// rows of the outputs: the first observation, the reset's info row (no step behind it, so
+/// energy and reward terms 0), reward 0, neither terminated nor truncated.
+#[inline(never)]
+fn reset_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l: usize) {
+    let i = b * BLOCK + l;
+    let dim = k.dims.obs_dim;
+    let out = &mut chunk.out;
+    let lane = start_episode(
+        k.params,
+        &k.scales,
+        &mut chunk.rngs[i],
+        None,
+        &mut out.obs[i * dim..(i + 1) * dim],
+    );
+    out.reward[i] = 0.0;
+    out.terminated[i] = false;
+    out.truncated[i] = false;
+    write_info(out, i, k.dims.tanks, &lane, &StepAccount::default());
+    lane.store(&mut chunk.data[b * BLOCK_LEN..(b + 1) * BLOCK_LEN], l);
 }
 
 /// A lane's step before it is finished: the state, pumps and energy after the physics, and the

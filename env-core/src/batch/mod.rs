@@ -26,8 +26,7 @@ use crate::observation::{self, Scales};
 use crate::params::{Params, Vehicle};
 use crate::pump::Pump;
 use crate::rng::{self, Stream};
-use crate::sensors::{self, Truth};
-use episode::{fresh_lane, note_readings, write_obs, EpisodeDraws};
+use episode::start_episode;
 use kernel::Kernel;
 use output::{write_info, StepAccount};
 use parallel::Chunk;
@@ -368,24 +367,12 @@ impl BatchEnv {
             if let Some(seed) = seeds[i] {
                 self.rngs[i] = rng::stream(seed);
             }
-            let mut lane = fresh_lane(&self.params, &mut self.rngs[i]);
-            if let Some(z) = targets.and_then(|t| t[i]) {
-                lane.target_depth = z;
-            }
-            let draws = EpisodeDraws::of(&lane);
-            let readings = sensors::read(
-                &mut self.rngs[i],
-                &self.params.sensors,
-                draws.noise_scale,
-                &draws.biases,
-                &Truth::default(),
-            );
-            note_readings(&self.params, &mut lane, &readings, false);
-            write_obs(
+            let target = targets.and_then(|t| t[i]);
+            let lane = start_episode(
                 &self.params,
                 &scales,
-                &lane,
-                &readings,
+                &mut self.rngs[i],
+                target,
                 &mut obs[i * dim..(i + 1) * dim],
             );
             self.store_lane(i, &lane);
@@ -406,6 +393,47 @@ impl BatchEnv {
     /// needs for Gymnasium's next-step autoreset, where a finished environment is reset instead
     /// of stepped.
     pub fn step_where(&mut self, actions: &[f64], active: Option<&[bool]>, out: StepBuffers<'_>) -> Result<()> {
+        if let Some(mask) = active {
+            self.check_mask("active", mask)?;
+        }
+        self.run_step(actions, active, None, out)
+    }
+
+    /// One step of Gymnasium's next-step autoreset, in one pass: the environments where
+    /// `reset[i]` is true (those whose episode ended at the previous step) start a new episode
+    /// instead of stepping, as [`BatchEnv::reset`] with no seed would start it (their streams
+    /// continue); the others step under `actions`. The actions of the environments being reset
+    /// are ignored, not even checked, as a `SyncVectorEnv`'s sub-environment never sees the
+    /// action of the step that resets it. Every row of `out` is written: a reset environment
+    /// gets its first observation, the info row [`BatchEnv::reset_info`] would give, reward 0
+    /// and neither terminated nor truncated. The same bits as `step_where(actions, !reset)`
+    /// followed by `reset(reset)`, for any thread count. Allocates nothing.
+    pub fn step_autoreset(&mut self, actions: &[f64], reset: &[bool], out: StepBuffers<'_>) -> Result<()> {
+        self.check_mask("reset", reset)?;
+        self.run_step(actions, None, Some(reset), out)
+    }
+
+    fn check_mask(&self, name: &str, mask: &[bool]) -> Result<()> {
+        if mask.len() != self.num_envs {
+            return Err(Error::Shape {
+                name: name.into(),
+                expected: self.num_envs.to_string(),
+                got: mask.len().to_string(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The step behind [`BatchEnv::step_where`] and [`BatchEnv::step_autoreset`], after their
+    /// masks are checked: the actions (but those of environments being reset) are checked
+    /// before anything changes.
+    fn run_step(
+        &mut self,
+        actions: &[f64],
+        active: Option<&[bool]>,
+        reset: Option<&[bool]>,
+        out: StepBuffers<'_>,
+    ) -> Result<()> {
         let n = self.num_envs;
         let tanks = self.tanks();
         if actions.len() != n * tanks {
@@ -415,21 +443,13 @@ impl BatchEnv {
                 got: actions.len().to_string(),
             });
         }
-        if let Some(k) = actions.iter().position(|a| !a.is_finite()) {
+        let ignored = |k: usize| reset.is_some_and(|r| r[k / tanks]);
+        if let Some(k) = (0..actions.len()).find(|&k| !actions[k].is_finite() && !ignored(k)) {
             return Err(Error::NonFiniteAction {
                 env: k / tanks,
                 pump: k % tanks,
                 value: actions[k],
             });
-        }
-        if let Some(mask) = active {
-            if mask.len() != n {
-                return Err(Error::Shape {
-                    name: "active".into(),
-                    expected: n.to_string(),
-                    got: mask.len().to_string(),
-                });
-            }
         }
         let dims = self.dims();
         out.check(n, dims)?;
@@ -441,6 +461,7 @@ impl BatchEnv {
             rngs: &mut self.rngs,
             actions,
             active,
+            reset,
             out,
             envs: n,
         };

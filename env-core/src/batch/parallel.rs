@@ -21,6 +21,8 @@ pub(crate) struct Chunk<'a> {
     pub actions: &'a [f64],
     /// Which environments advance (`None`: all).
     pub active: Option<&'a [bool]>,
+    /// Which environments start a new episode instead of stepping (`None`: none).
+    pub reset: Option<&'a [bool]>,
     pub out: StepBuffers<'a>,
     /// Environments in the chunk.
     pub envs: usize,
@@ -34,19 +36,22 @@ impl<'a> Chunk<'a> {
         let (r0, r1) = self.rngs.split_at_mut(envs);
         let (a0, a1) = self.actions.split_at(envs * dims.tanks);
         let (o0, o1) = self.out.split_at(envs, dims);
-        let (m0, m1) = match self.active {
+        let split_mask = |mask: Option<&'a [bool]>| match mask {
             Some(m) => {
                 let (m0, m1) = m.split_at(envs);
                 (Some(m0), Some(m1))
             }
             None => (None, None),
         };
+        let (m0, m1) = split_mask(self.active);
+        let (z0, z1) = split_mask(self.reset);
         (
             Chunk {
                 data: d0,
                 rngs: r0,
                 actions: a0,
                 active: m0,
+                reset: z0,
                 out: o0,
                 envs,
             },
@@ -55,6 +60,7 @@ impl<'a> Chunk<'a> {
                 rngs: r1,
                 actions: a1,
                 active: m1,
+                reset: z1,
                 out: o1,
                 envs: self.envs - envs,
             },
