@@ -27,6 +27,9 @@ def spaces_for(config: EnvConfig) -> tuple[spaces.Box, spaces.Box]:
     return obs, act
 
 
+_ROW_TEMPLATE = dict.fromkeys(INFO_KEYS)
+
+
 def info_row(info: dict[str, np.ndarray], i: int) -> dict[str, Any]:
     """Environment i's info from the batch's info arrays: floats, and arrays per tank."""
     out: dict[str, Any] = {}
@@ -40,8 +43,15 @@ def info_rows(info: dict[str, np.ndarray]) -> list[dict[str, Any]]:
     """Every environment's info (``[info_row(info, i) for i in range(n)]``, the same values and
     types), built column by column: SB3 wants one dict per environment per step, and this is
     several times quicker than indexing the arrays environment by environment."""
-    columns = [list(info[k].copy()) if k in PER_TANK else info[k].tolist() for k in INFO_KEYS]
-    return [dict(zip(INFO_KEYS, row)) for row in zip(*columns)]
+    n = len(info[INFO_KEYS[0]])
+    # Copies of a dict that has every key already: no dict grows key by key (1.4x quicker at
+    # 4096 environments than dict(zip(keys, row)) per row).
+    rows = [_ROW_TEMPLATE.copy() for _ in range(n)]
+    for k in INFO_KEYS:
+        column = list(info[k].copy()) if k in PER_TANK else info[k].tolist()
+        for row, value in zip(rows, column):
+            row[k] = value
+    return rows
 
 
 def make_renderer(config: EnvConfig):
