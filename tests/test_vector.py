@@ -258,3 +258,39 @@ def test_core_step_autoreset_equals_step_then_reset_and_checks_its_mask():
         with pytest.raises(exc):
             fused.step_autoreset(actions, mask)
     assert fused.snapshot() == before
+
+
+def test_core_step_autoreset_writes_into_given_arrays_and_checks_them():
+    n = 5
+    core, twin = vbs_gym._core.BatchEnv(num_envs=n, seed=4), vbs_gym._core.BatchEnv(num_envs=n, seed=4)
+    core.reset()
+    twin.reset()
+    reset = np.zeros(n, np.bool_)
+    actions = action_sequence(3, n, 2, seed=5)
+    first = core.step_autoreset(actions[0], reset)
+    twin.step_autoreset(actions[0], reset)
+    out = first[:5]
+    again = core.step_autoreset(actions[1], reset, out)
+    # The same arrays, overwritten in place with what fresh ones would hold.
+    assert all(a is b for a, b in zip(again[:4], out[:4]))
+    assert all(again[4][k] is out[4][k] for k in out[4])
+    assert_same(again, twin.step_autoreset(actions[1], reset))
+    before = core.snapshot()
+
+    def refused(bad, exc):
+        with pytest.raises(exc):
+            core.step_autoreset(actions[2], reset, bad)
+        assert core.snapshot() == before
+
+    obs, reward, term, trunc, info = out
+    refused((obs.astype(np.float64), reward, term, trunc, info), vbs_gym.DTypeError)
+    refused((obs[:4], reward, term, trunc, info), vbs_gym.ShapeError)
+    refused((np.asfortranarray(np.zeros((n, obs.shape[1]), np.float32)[:, ::1]).T.copy().T, reward, term, trunc, info), vbs_gym.ShapeError)
+    refused((obs, reward, term, trunc, {k: v for k, v in info.items() if k != "depth"}), vbs_gym.ShapeError)
+    refused((obs, reward, term), vbs_gym.ShapeError)
+    refused([obs, reward, term, trunc, info], vbs_gym.DTypeError)
+    # The same array twice, or a read-only one: refused before anything changes.
+    refused((obs, reward, term, trunc, {**info, "pitch": info["depth"]}), vbs_gym.OptionError)
+    frozen = reward.copy()
+    frozen.flags.writeable = False
+    refused((obs, frozen, term, trunc, info), vbs_gym.OptionError)

@@ -2,6 +2,7 @@
 
 use crate::convert;
 use crate::errors::{catch, err, Kind, VbsErr, VbsResult};
+use crate::outputs::Outputs;
 use env_core::batch::{InfoColumn, Width};
 use env_core::{BatchEnv as CoreBatch, Params, StepOutput, Vehicle};
 use numpy::ndarray::Array2;
@@ -285,27 +286,37 @@ impl BatchEnv {
     /// terminated, truncated, info, faults)`: every row filled (a reset row: its first
     /// observation, its reset info, reward 0, neither terminated nor truncated) and `faults()`
     /// after the step. The same bits as `step(actions, ~reset)` followed by `reset(reset)`.
-    #[allow(clippy::type_complexity)]
+    ///
+    /// `out`: None (fresh arrays) or the `(obs, reward, terminated, truncated, info)` of an
+    /// earlier call, whose arrays are then overwritten in place and returned again: no
+    /// allocation, for callers that consume each step before the next (`copy=False`).
+    #[pyo3(signature = (actions, reset, out=None))]
     fn step_autoreset<'py>(
         &self,
         py: Python<'py>,
         actions: &Bound<'py, PyAny>,
         reset: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> VbsResult<Bound<'py, PyTuple>> {
         let n = self.num_envs;
         let actions = convert::actions(actions, n, self.tanks)?;
         let reset = convert::autoreset(reset, n)?;
+        let arrays = match out.filter(|o| !o.is_none()) {
+            None => Outputs::fresh(py, n, self.obs_dim, self.tanks),
+            Some(o) => Outputs::given(o, n, self.obs_dim, self.tanks)?,
+        };
         let mut g = self.lock()?;
-        // Every row is written, so the outputs need no copy of the latest observations.
-        let mut out = StepOutput::new(&g.inner);
-        let inner = &mut g.inner;
-        py.detach(|| catch(|| inner.step_autoreset(&actions, &reset, out.buffers())))?;
-        g.obs.copy_from_slice(&out.obs);
-        let mut faults = vec![false; n];
-        g.inner.faults(&mut faults)?;
-        let mut items = g.step_items(py, out)?.to_vec();
-        items.push(PyArray1::from_vec(py, faults).into_any());
-        Ok(PyTuple::new(py, items)?)
+        let faults = {
+            let mut borrowed = arrays.borrow()?;
+            let buffers = borrowed.buffers();
+            let inner = &mut g.inner;
+            py.detach(|| catch(|| inner.step_autoreset(&actions, &reset, buffers)))?;
+            g.obs.copy_from_slice(borrowed.obs());
+            let mut faults = vec![false; n];
+            g.inner.faults(&mut faults)?;
+            faults
+        };
+        arrays.into_tuple(py, vec![PyArray1::from_vec(py, faults).into_any()])
     }
 
     /// Which environments' latest step went non-finite (a fresh bool array of num_envs). Such

@@ -9,6 +9,7 @@ mod baselines;
 mod batch;
 mod convert;
 mod errors;
+mod outputs;
 
 use batch::{params_from, BatchEnv};
 use env_core::observation;

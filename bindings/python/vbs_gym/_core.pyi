@@ -79,7 +79,13 @@ class BatchEnv:
         _Info,
     ]: ...
     def step_autoreset(
-        self, actions: _Actions, reset: _Mask
+        self,
+        actions: _Actions,
+        reset: _Mask,
+        out: tuple[
+            npt.NDArray[np.float32], npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.bool_], _Info
+        ]
+        | None = None,
     ) -> tuple[
         npt.NDArray[np.float32],
         npt.NDArray[np.float64],
@@ -91,7 +97,8 @@ class BatchEnv:
         """Gymnasium's next-step autoreset in one call: the environments where ``reset`` is set
         start a new episode (their actions ignored), the others step. Returns ``(obs, reward,
         terminated, truncated, info, faults)``; the same bits as ``step(actions, ~reset)`` then
-        ``reset(reset)``."""
+        ``reset(reset)``. ``out``: the first five items of an earlier call, overwritten in place
+        and returned again (no allocation), or None for fresh arrays."""
         ...
     def faults(self) -> npt.NDArray[np.bool_]: ...
     def observations(self) -> npt.NDArray[np.float32]: ...

@@ -145,13 +145,16 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             self._buffers = {"obs": obs.copy(), "reward": np.zeros(self.num_envs), "terminated": np.zeros(
                 self.num_envs, np.bool_), "truncated": np.zeros(self.num_envs, np.bool_), "info": {}}
         b = self._buffers
-        np.copyto(b["obs"], obs)
+        # (`is not`: what the core wrote in place needs no copy.)
+        if obs is not b["obs"]:
+            np.copyto(b["obs"], obs)
         out = [b["obs"]]
         for name, v in (("reward", reward), ("terminated", terminated), ("truncated", truncated)):
             if v is None:
                 out.append(None)
             else:
-                np.copyto(b[name], v)
+                if v is not b[name]:
+                    np.copyto(b[name], v)
                 out.append(b[name])
         out_info: dict[str, Any] = {}
         for k, v in info.items():
@@ -159,13 +162,21 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                 buf = b["info"].get(k)
                 if buf is None or buf.shape != v.shape or buf.dtype != v.dtype:
                     buf = b["info"][k] = v.copy()
-                else:
+                elif v is not buf:
                     np.copyto(buf, v)
                 out_info[k] = buf
             else:
                 out_info[k] = v
         out.append(out_info)
         return tuple(out)
+
+    def _core_buffers(self):
+        """With copy=False, once a reset has made them, the persistent buffers as the core's
+        step takes them (it overwrites them in place); otherwise None (fresh arrays)."""
+        if self.copy or self._buffers is None:
+            return None
+        b = self._buffers
+        return (b["obs"], b["reward"], b["terminated"], b["truncated"], b["info"])
 
     def _reset_rows(self, mask: np.ndarray, seeds: list[int | None] | None = None, targets=None):
         obs, info = self._core.reset(mask, seeds, target_depths=targets)
@@ -280,7 +291,10 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             # One core call: the environments that ended at the last step start a new episode
             # and ignore their action (as in SyncVectorEnv), the others step; their faults
             # come back with it (a reset clears an environment's flag).
-            obs, reward, terminated, truncated, info, faults = self._core.step_autoreset(actions, self._autoreset)
+            # With copy=False the core writes straight into the persistent buffers.
+            obs, reward, terminated, truncated, info, faults = self._core.step_autoreset(
+                actions, self._autoreset, self._core_buffers()
+            )
             self._keep_info(info)
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)

@@ -75,6 +75,14 @@ macro_rules! step_outputs {
         pub const INFO_WIDTHS: [Width; INFO_KEYS.len()] = [$(Width::$iw),*];
 
         impl<'a> StepBuffers<'a> {
+            /// Buffers from their parts: the head outputs, then the info outputs in
+            /// [`INFO_KEYS`] order (for callers that hold them as a list, such as the bindings'
+            /// NumPy arrays).
+            pub fn from_parts($($head: &'a mut [$ht],)* info: [&'a mut [f64]; INFO_KEYS.len()]) -> Self {
+                let [$($info),*] = info;
+                StepBuffers { $($head,)* $($info,)* }
+            }
+
             /// The first `envs` rows and the rest.
             pub(crate) fn split_at(self, envs: usize, dims: Dims) -> (StepBuffers<'a>, StepBuffers<'a>) {
                 $(let $head = self.$head.split_at_mut(envs * dims.of(Width::$hw));)*
