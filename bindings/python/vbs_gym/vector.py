@@ -132,9 +132,16 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
 
     def _masks(self, mask: np.ndarray, info: dict[str, np.ndarray]) -> dict[str, Any]:
         out: dict[str, Any] = {}
+        # With copy=False the masks go straight into their persistent buffers.
+        kept = self._buffers["info"] if not self.copy and self._buffers is not None else {}
         for k in _common.INFO_KEYS:
             out[k] = info[k]
-            out[f"_{k}"] = mask.copy()
+            buf = kept.get(f"_{k}")
+            if buf is not None and buf.shape == mask.shape:
+                np.copyto(buf, mask)
+                out[f"_{k}"] = buf
+            else:
+                out[f"_{k}"] = mask.copy()
         return out
 
     def _out(self, obs, reward, terminated, truncated, info):
@@ -145,7 +152,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             self._buffers = {"obs": obs.copy(), "reward": np.zeros(self.num_envs), "terminated": np.zeros(
                 self.num_envs, np.bool_), "truncated": np.zeros(self.num_envs, np.bool_), "info": {}}
         b = self._buffers
-        # (`is not`: what the core wrote in place needs no copy.)
+        # (`is`: what the core or `_masks` wrote in place needs no copy.)
         if obs is not b["obs"]:
             np.copyto(b["obs"], obs)
         out = [b["obs"]]
@@ -157,12 +164,15 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                     np.copyto(b[name], v)
                 out.append(b[name])
         out_info: dict[str, Any] = {}
+        kept = b["info"]
         for k, v in info.items():
-            if isinstance(v, np.ndarray) and v.dtype != object:
-                buf = b["info"].get(k)
+            buf = kept.get(k)
+            if buf is v:
+                out_info[k] = v
+            elif isinstance(v, np.ndarray) and v.dtype.kind != "O":
                 if buf is None or buf.shape != v.shape or buf.dtype != v.dtype:
-                    buf = b["info"][k] = v.copy()
-                elif v is not buf:
+                    buf = kept[k] = v.copy()
+                else:
                     np.copyto(buf, v)
                 out_info[k] = buf
             else:
