@@ -32,6 +32,11 @@ class UnknownArgumentError(VBSGymError, TypeError): ...
 _Actions = npt.NDArray[np.float32] | npt.NDArray[np.float64] | Sequence[float] | Sequence[Sequence[float]]
 _Mask = npt.NDArray[np.bool_] | Sequence[bool]
 _Info = dict[str, npt.NDArray[np.float64]]
+_Obs = npt.NDArray[np.float32]
+_Reward = npt.NDArray[np.float64]
+_Flags = npt.NDArray[np.bool_]
+# (obs, reward, terminated, truncated, info) of a step.
+_StepResult = tuple[_Obs, _Reward, _Flags, _Flags, _Info]
 
 class BatchEnv:
     """N environments stepped together by the Rust core.
@@ -69,31 +74,10 @@ class BatchEnv:
         seeds: Sequence[int | None] | None = None,
         target_depths: Sequence[float | None] | None = None,
     ) -> tuple[npt.NDArray[np.float32], _Info]: ...
-    def step(
-        self, actions: _Actions, active: _Mask | None = None
-    ) -> tuple[
-        npt.NDArray[np.float32],
-        npt.NDArray[np.float64],
-        npt.NDArray[np.bool_],
-        npt.NDArray[np.bool_],
-        _Info,
-    ]: ...
+    def step(self, actions: _Actions, active: _Mask | None = None) -> _StepResult: ...
     def step_autoreset(
-        self,
-        actions: _Actions,
-        reset: _Mask,
-        out: tuple[
-            npt.NDArray[np.float32], npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.bool_], _Info
-        ]
-        | None = None,
-    ) -> tuple[
-        npt.NDArray[np.float32],
-        npt.NDArray[np.float64],
-        npt.NDArray[np.bool_],
-        npt.NDArray[np.bool_],
-        _Info,
-        npt.NDArray[np.bool_],
-    ]:
+        self, actions: _Actions, reset: _Mask, out: _StepResult | None = None
+    ) -> tuple[_Obs, _Reward, _Flags, _Flags, _Info, _Flags]:
         """Gymnasium's next-step autoreset in one call: the environments where ``reset`` is set
         start a new episode (their actions ignored), the others step. Returns ``(obs, reward,
         terminated, truncated, info, faults)``; the same bits as ``step(actions, ~reset)`` then
