@@ -161,6 +161,40 @@ def test_set_point_modes_track_through_gym_make(mode):
     np.testing.assert_allclose(info["ballast"], [1.0, 1.0], atol=0.03 + 1e-9)
 
 
+def test_the_setpoint_exponent_cubes_the_set_points():
+    """setpoint_exponent=3: heave and trim set-points sign(a)|a|^3, summed per tank."""
+    env = gym.make("VBSHover-v0", action_mode="heave_trim", setpoint_exponent=3, sensor_noise=False, target_depth=0.0)
+    env.reset(seed=0)
+    a = np.array([0.9, -0.5], np.float32)
+    for _ in range(60):
+        obs, _, term, _, info = env.step(a)
+    assert not term
+    h, t = float(a[0]) ** 3, -(0.5**3)
+    np.testing.assert_allclose(info["ballast"], [2.5 * (h + t), 2.5 * (h - t)], atol=0.03 + 1e-9)
+    idx = {n: i for i, n in enumerate(_core.AUV_OBS_NAMES)}
+    # The observation's last command is the action as given, not the shaped set-point.
+    assert obs[idx["last_command1"]] == a[0] and obs[idx["last_command2"]] == a[1]
+    # The vector env takes the same keyword and gives the same bits.
+    venv = gym.make_vec("VBSHover-v0", num_envs=2, action_mode="heave_trim",
+                        setpoint_exponent=3, sensor_noise=False, target_depth=0.0)
+    venv.reset(seed=0)
+    for _ in range(60):
+        vobs, *_, vinfo = venv.step(np.stack([a, a]))
+    np.testing.assert_array_equal(vobs[0], obs)
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    ({"action_mode": "heave_trim", "setpoint_exponent": 0}, r"action\.setpoint_exponent.*\[1, 5\]"),
+    ({"action_mode": "ballast", "setpoint_exponent": 6}, r"\[1, 5\]"),
+    ({"action_mode": "heave_trim", "setpoint_exponent": 3.0}, "must be an integer"),
+    ({"action_mode": "heave_trim", "setpoint_exponent": True}, "must be an integer"),
+    ({"setpoint_exponent": 3}, "flow"),
+])
+def test_setpoint_exponent_errors_are_clear(kwargs, match):
+    with pytest.raises(vbs_gym.ParameterError, match=match):
+        gym.make("VBSHover-v0", **kwargs)
+
+
 def test_action_mode_errors_are_clear_and_the_baselines_refuse_set_points():
     with pytest.raises(vbs_gym.ParameterError, match="did you mean 'ballast'"):
         gym.make("VBSHover-v0", action_mode="balast")
@@ -182,12 +216,13 @@ def test_the_evaluation_builds_a_policy_its_own_action_mode(tmp_path):
     from vbs_gym.sb3 import VBSVecEnv
     from vbs_gym.tools.train import save_model
 
-    model = PPO("MlpPolicy", VBSVecEnv(2, action_mode="heave_trim"), n_steps=8, batch_size=16, device="cpu")
-    model.vbs_env_kwargs = {"action_mode": "heave_trim"}
+    kw = {"action_mode": "heave_trim", "setpoint_exponent": 3}
+    model = PPO("MlpPolicy", VBSVecEnv(2, **kw), n_steps=8, batch_size=16, device="cpu")
+    model.vbs_env_kwargs = kw
     path = tmp_path / "m.zip"
     save_model(model, str(path))
     _, make = policy_factory(str(path))
-    assert make.env_kwargs == {"action_mode": "heave_trim"}
+    assert make.env_kwargs == kw
     res = vbs_gym.evaluate([str(path), "lqr"], ["nominal"], episodes=2, max_episode_steps=30)
     assert [r["policy"] for r in res.rows] == ["m.zip", "lqr"]
     assert all(r["energy_wh"] is not None for r in res.rows)
@@ -217,7 +252,7 @@ def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, conf
     ])
     data = json.loads(__import__("zipfile").ZipFile(out / "model.zip").read("data"))
     assert data["policy_class"]["__module__"].endswith("policies")
-    assert data["vbs_env_kwargs"] == {"action_mode": "heave_trim"}
+    assert data["vbs_env_kwargs"] == {"action_mode": "heave_trim", "setpoint_exponent": 3}
     lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
     assert lines and all("nominal/mean_return" in d and "wall_s" in d for d in lines)
     p = _run(VBS_GYM + ["eval", "--policy", f"{out / 'model.zip'}@{out / 'vecnormalize.pkl'}", "--episodes", "2",

@@ -63,7 +63,20 @@ pub struct Action {
     /// Fraction of the ballast error the loop asks the pump to move in one control period
     /// (1: all of it, at up to the maximum flow).
     pub ballast_gain: f64,
+    /// Odd-power shaping of the set-point actions: each action entry a becomes
+    /// sign(a) |a|^p before it sets a ballast target (1: linear). With p = 3 the set-points are
+    /// fine near neutral, where the vehicle hovers, and still reach the whole tank at |a| = 1.
+    /// Flow mode ignores it.
+    #[serde(default = "default_setpoint_exponent")]
+    pub setpoint_exponent: u32,
 }
+
+fn default_setpoint_exponent() -> u32 {
+    1
+}
+
+/// The largest `action.setpoint_exponent` accepted.
+pub const MAX_SETPOINT_EXPONENT: u32 = 5;
 
 impl Default for Action {
     fn default() -> Self {
@@ -71,6 +84,7 @@ impl Default for Action {
             mode: ActionMode::Flow,
             ballast_deadband: 0.03,
             ballast_gain: 1.0,
+            setpoint_exponent: 1,
         }
     }
 }
@@ -826,6 +840,21 @@ impl Params {
         let a = &self.action;
         v.non_negative("action.ballast_deadband", a.ballast_deadband)?;
         v.within("action.ballast_gain", a.ballast_gain, 1e-6, 1.0)?;
+        if !(1..=MAX_SETPOINT_EXPONENT).contains(&a.setpoint_exponent) {
+            return Err(Error::param(
+                "action.setpoint_exponent",
+                a.setpoint_exponent,
+                format!("must be an integer in [1, {MAX_SETPOINT_EXPONENT}]"),
+            ));
+        }
+        if a.mode == ActionMode::Flow && a.setpoint_exponent != 1 {
+            return Err(Error::param(
+                "action.setpoint_exponent",
+                a.setpoint_exponent,
+                "shapes set-point actions only; with action.mode \"flow\" it must be 1 \
+                 (use \"ballast\" or \"heave_trim\")",
+            ));
+        }
         if a.mode == ActionMode::HeaveTrim && self.vehicle == Vehicle::Buoy {
             return Err(Error::param(
                 "action.mode",

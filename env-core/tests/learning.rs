@@ -300,3 +300,64 @@ fn heave_trim_needs_two_tanks() {
     p.action.mode = ActionMode::Ballast;
     p.validate().unwrap();
 }
+
+#[test]
+fn the_setpoint_exponent_shapes_the_set_points_by_an_odd_power() {
+    // With exponent 3 the heave and trim set-points are sign(a) |a|^3 of the capacity: tank 1
+    // tracks h^3 + t^3 and tank 2 h^3 - t^3, each within the dead band.
+    let mut p = quiet_auv();
+    p.action.setpoint_exponent = 3;
+    let cap = p.vbs.tank_capacity;
+    let band = p.action.ballast_deadband;
+    let (ballast, _) = ballast_run(p.clone(), ActionMode::HeaveTrim, [0.8, -0.6], 150);
+    let last = ballast.last().unwrap();
+    let (h, t) = (0.8f64.powi(3), -(0.6f64.powi(3)));
+    assert!((last[0] - (h + t) * cap).abs() <= band + 1e-9, "{last:?}");
+    assert!((last[1] - (h - t) * cap).abs() <= band + 1e-9, "{last:?}");
+    // Per tank, and the sign is kept: -0.7 empties to -0.343 of the capacity.
+    let (ballast, _) = ballast_run(p.clone(), ActionMode::Ballast, [-0.7, 0.9], 150);
+    let last = ballast.last().unwrap();
+    assert!((last[0] + 0.343 * cap).abs() <= band + 1e-9, "{last:?}");
+    assert!((last[1] - 0.729 * cap).abs() <= band + 1e-9, "{last:?}");
+    // |a| = 1 still reaches the whole tank.
+    let (ballast, _) = ballast_run(p.clone(), ActionMode::Ballast, [1.0, -1.0], 150);
+    let last = ballast.last().unwrap();
+    assert!((last[0] - cap).abs() < 1e-9 && (last[1] + cap).abs() < 1e-9, "{last:?}");
+    // Near neutral the shaped set-point stays inside the dead band: a = 0.2 asks for
+    // 0.008 x 2.5 kg = 0.02 kg, so the pumps never run.
+    let (_, flow) = ballast_run(p, ActionMode::Ballast, [0.2, -0.2], 60);
+    assert!(flow.iter().all(|f| f[0] == 0.0 && f[1] == 0.0), "a pump ran");
+}
+
+#[test]
+fn exponent_one_is_the_linear_set_point_bit_for_bit() {
+    let p = quiet_auv();
+    let mut q = p.clone();
+    q.action.setpoint_exponent = 1;
+    let a = ballast_run(p, ActionMode::HeaveTrim, [0.37, -0.21], 80);
+    let b = ballast_run(q, ActionMode::HeaveTrim, [0.37, -0.21], 80);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn the_setpoint_exponent_is_validated() {
+    let mut p = Params::auv();
+    p.action.mode = ActionMode::HeaveTrim;
+    for bad in [0, 6, 100] {
+        p.action.setpoint_exponent = bad;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("action.setpoint_exponent") && e.contains("[1, 5]"), "{e}");
+    }
+    p.action.setpoint_exponent = 5;
+    p.validate().unwrap();
+    // Flow commands are not set-points: an exponent there is a mistake, not silently ignored.
+    p.action.mode = ActionMode::Flow;
+    p.action.setpoint_exponent = 3;
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("setpoint_exponent") && e.contains("flow"), "{e}");
+    // A parameter file written before the field existed still loads, with the linear map.
+    let mut tree: serde_json::Value = serde_json::to_value(Params::auv()).unwrap();
+    tree["action"].as_object_mut().unwrap().remove("setpoint_exponent");
+    let loaded: Params = serde_json::from_value(tree).unwrap();
+    assert_eq!(loaded.action.setpoint_exponent, 1);
+}

@@ -12,6 +12,7 @@ import difflib
 import inspect
 import json
 import math
+import numbers
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -163,6 +164,7 @@ def resolve(
     sensor_noise: Any = None,
     obs_mode: Any = None,
     action_mode: Any = None,
+    setpoint_exponent: Any = None,
     reward_weights: Any = None,
     render_mode: Any = None,
     max_episode_steps: Any = None,
@@ -221,6 +223,12 @@ def resolve(
                 "action_mode='heave_trim' needs two tanks; the buoy has one (use 'flow' or 'ballast')"
             )
         over.setdefault("action", {})["mode"] = action_mode
+
+    if setpoint_exponent is not None:
+        if isinstance(setpoint_exponent, bool) or not isinstance(setpoint_exponent, numbers.Integral):
+            raise ParameterError(f"setpoint_exponent must be an integer (1 is linear, 3 cubic), got {setpoint_exponent!r}")
+        # The range, and that flow mode takes no shaping, are checked by the core's validation.
+        over.setdefault("action", {})["setpoint_exponent"] = int(setpoint_exponent)
 
     if reward_weights is not None:
         if not isinstance(reward_weights, Mapping):

@@ -27,6 +27,9 @@ _COMMON_ARGS = """\
     * ``action_mode``: ``"flow"`` (a pump command per tank, the default), ``"ballast"`` (a
       ballast set-point per tank, tracked by the core's ballast loop) or ``"heave_trim"``
       (the AUV only: heave and trim set-points). See "Action Space".
+    * ``setpoint_exponent``: in the set-point modes, each action entry a sets its set-point as
+      sign(a) |a|^p, an integer p in [1, 5] (1, linear, by default; 3 is fine near neutral,
+      where the vehicle hovers, and what the recommended configs use). ``"flow"`` takes none.
     * ``reward_weights``: a dict with any of the keys ``depth``, ``energy``, ``pitch``.
     * ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"``.
     * ``max_episode_steps``: caps the episode length in steps (the core truncates at
@@ -384,8 +387,8 @@ class VBSHoverEnv(_VBSEnv):
       episode's target (goal-conditioned resets), unknown reset options are refused, and the
       episode length follows ``episode.max_time`` through ``gym.make`` (registered without a
       ``TimeLimit``). Learnable as shipped: the termination cost, the 30 deg pitch limit, the
-      observation's learning entries 9-13 (14 entries, against 9) and ``action_mode``; returns
-      of episodes that survive are unchanged.
+      observation's learning entries 9-13 (14 entries, against 9), ``action_mode`` and
+      ``setpoint_exponent``; returns of episodes that survive are unchanged.
     """
 
     _vehicle = "auv"
@@ -399,6 +402,7 @@ class VBSHoverEnv(_VBSEnv):
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
         action_mode: str | None = None,
+        setpoint_exponent: int | None = None,
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
@@ -412,6 +416,7 @@ class VBSHoverEnv(_VBSEnv):
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
                 action_mode=action_mode,
+                setpoint_exponent=setpoint_exponent,
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,
@@ -491,7 +496,8 @@ class VBSBuoyEnv(_VBSEnv):
       1.5e-3 m of error under full-flow bang-bang in the tank), goal-conditioned resets
       (``options={"target_depth": ...}``), unknown reset options refused, the episode length
       follows ``episode.max_time`` through ``gym.make``; the termination cost, the learning
-      entries of the observation (9 entries, against 5) and ``action_mode``.
+      entries of the observation (9 entries, against 5), ``action_mode`` and
+      ``setpoint_exponent``.
 """
 
     _vehicle = "buoy"
@@ -505,6 +511,7 @@ class VBSBuoyEnv(_VBSEnv):
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
         action_mode: str | None = None,
+        setpoint_exponent: int | None = None,
         reward_weights: dict[str, float] | None = None,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
@@ -519,6 +526,7 @@ class VBSBuoyEnv(_VBSEnv):
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
                 action_mode=action_mode,
+                setpoint_exponent=setpoint_exponent,
                 reward_weights=reward_weights,
                 render_mode=render_mode,
                 max_episode_steps=max_episode_steps,

@@ -61,12 +61,13 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
         }
         let a = &self.params.action;
         let cap = self.params.vbs.tank_capacity;
+        let shaped = action.map(|x| shape_setpoint(x, a.setpoint_exponent));
         let setpoints = match a.mode {
             ActionMode::Flow => return (action, action),
-            ActionMode::Ballast => [action[0] * cap, action[1] * cap],
+            ActionMode::Ballast => [shaped[0] * cap, shaped[1] * cap],
             ActionMode::HeaveTrim => [
-                (action[0] + action[1]).clamp(-1.0, 1.0) * cap,
-                (action[0] - action[1]).clamp(-1.0, 1.0) * cap,
+                (shaped[0] + shaped[1]).clamp(-1.0, 1.0) * cap,
+                (shaped[0] - shaped[1]).clamp(-1.0, 1.0) * cap,
             ],
         };
         let measured = [lane.measured_ballast1, lane.measured_ballast2];
@@ -80,6 +81,18 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
         }
         (cmd, action)
     }
+}
+
+/// sign(x) |x|^exponent for a set-point action x in [-1, 1], by repeated multiplication so that
+/// the bits do not depend on the platform's `pow` (exponent 1 returns x itself).
+#[inline(always)]
+pub(crate) fn shape_setpoint(x: f64, exponent: u32) -> f64 {
+    let magnitude = x.abs();
+    let mut shaped = x;
+    for _ in 1..exponent {
+        shaped *= magnitude;
+    }
+    shaped
 }
 
 /// Blocks with at most this many running lanes take the scalar path ([`step_lane`]).

@@ -48,6 +48,12 @@ NAMED = BASELINES + tuple(TUNED) + ("mpc",)
 _SWEEP = re.compile(r"^(lqr|lqg)_r([0-9]+(?:\.[0-9]*)?(?:e[+-]?[0-9]+)?)$|^pid_db([0-9]+(?:\.[0-9]*)?)$")
 
 
+#: The environment keywords a trained policy depends on (what its action means): a policy file
+#: names them (an SB3 zip's ``vbs_env_kwargs``, a torch module's attribute) so that the
+#: evaluation builds the environments it was trained on.
+POLICY_ENV_KEYS = ("action_mode", "setpoint_exponent")
+
+
 def baseline_kwargs(spec: str) -> tuple[str, dict[str, Any]] | None:
     """(kind, baseline keyword arguments) of a baseline spec (``"lqr"``, ``"lqr_tuned"``,
     ``"lqg_r30"``, ``"pid_db0.02"``), or None when ``spec`` names none."""
@@ -100,7 +106,7 @@ def _baseline_factory(kind: str, kwargs: dict[str, Any] | None = None, name: str
 def _with_env_kwargs(make: Callable[[Any], BatchPolicy], env_kwargs: Any) -> Callable[[Any], BatchPolicy]:
     """Attach the environment keywords a policy needs (validated as a dict of known keys)."""
     kw = dict(env_kwargs or {})
-    unknown = set(kw) - {"action_mode"}
+    unknown = set(kw) - set(POLICY_ENV_KEYS)
     if unknown:
         raise OptionError(f"a policy file names unknown environment keywords {sorted(unknown)}")
     make.env_kwargs = kw  # type: ignore[attr-defined]

@@ -172,13 +172,10 @@ def _normalize_kwargs(v: Any, gamma: float) -> dict[str, Any] | None:
 # Evaluation callback
 
 
-#: The environment keywords a trained policy depends on (its action's meaning): saved in the
-#: model (``vbs_env_kwargs``) so that ``vbs-gym eval`` builds the environments it needs.
-POLICY_ENV_KEYS = ("action_mode",)
-
-
 def policy_env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
     """The part of the training environments' keywords that a policy needs at evaluation."""
+    from ..evaluation.policies import POLICY_ENV_KEYS
+
     return {k: env_kwargs[k] for k in POLICY_ENV_KEYS if env_kwargs.get(k) is not None}
 
 

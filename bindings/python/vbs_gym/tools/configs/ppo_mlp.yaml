@@ -20,10 +20,12 @@ VBSHover-v0:
   vf_coef: 0.5
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), log_std_init=-1.0)"
-  # Training environments: heave/trim ballast set-points, targets drawn in [10, 62] m,
-  # 600-step episodes; the evaluation uses the standard 1200-step scenario suite.
+  # Training environments: heave/trim ballast set-points through a cubic map (fine near
+  # neutral, where the vehicle hovers), targets drawn in [10, 62] m, 600-step episodes; the
+  # evaluation uses the standard 1200-step scenario suite.
   env_kwargs:
     action_mode: heave_trim
+    setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
   stagger: true

@@ -18,6 +18,7 @@ VBSHover-v0:
   policy_kwargs: "dict(net_arch=[256, 256], log_std_init=-1.0)"
   env_kwargs:
     action_mode: heave_trim
+    setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
   stagger: true

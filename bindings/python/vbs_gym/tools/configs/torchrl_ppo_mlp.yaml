@@ -17,6 +17,7 @@ VBSHover-v0:
   hidden: [64, 64]
   env_kwargs:
     action_mode: heave_trim
+    setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
   eval_freq: 500000
