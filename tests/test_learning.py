@@ -235,11 +235,11 @@ def _run(cmd, timeout=300):
     return p
 
 
-@pytest.mark.parametrize("algo,config,hp", [
-    ("ppo", "ppo_mlp.yaml", ["n_steps:64", "batch_size:512"]),
-    ("sac", "sac_mlp.yaml", ["learning_starts:500", "batch_size:64", "buffer_size:10000"]),
+@pytest.mark.parametrize("algo,config,hp,env_kwargs", [
+    ("ppo", "ppo_mlp.yaml", ["n_steps:64", "batch_size:512"], {"action_mode": "heave_trim", "setpoint_exponent": 3}),
+    ("sac", "sac_mlp.yaml", ["learning_starts:500", "batch_size:64", "buffer_size:10000"], {"action_mode": "heave_trim"}),
 ])
-def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, config, hp):
+def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, config, hp, env_kwargs):
     """Each recommended config trains for a few thousand steps with its own settings (plain
     MlpPolicy, heave/trim set-points), evaluates, and saves a model that `vbs-gym eval` runs in
     its action mode."""
@@ -252,7 +252,7 @@ def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, conf
     ])
     data = json.loads(__import__("zipfile").ZipFile(out / "model.zip").read("data"))
     assert data["policy_class"]["__module__"].endswith("policies")
-    assert data["vbs_env_kwargs"] == {"action_mode": "heave_trim", "setpoint_exponent": 3}
+    assert data["vbs_env_kwargs"] == env_kwargs
     lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
     assert lines and all("nominal/mean_return" in d and "wall_s" in d for d in lines)
     p = _run(VBS_GYM + ["eval", "--policy", f"{out / 'model.zip'}@{out / 'vecnormalize.pkl'}", "--episodes", "2",

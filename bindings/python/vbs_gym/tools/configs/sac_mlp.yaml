@@ -1,6 +1,7 @@
 # SAC with SB3's plain MlpPolicy on VBSHover-v0 (rl-zoo3 layout; see ppo.yaml for the keys of
-# vbs_gym.tools.train). No custom feature extractor, no LQR structure; the same environment
-# settings as ppo_mlp.yaml (docs/agents.md).
+# vbs_gym.tools.train). No custom feature extractor, no LQR structure; the environment settings
+# of ppo_mlp.yaml before its cubic set-point map (setpoint_exponent 3): SAC was measured with the
+# linear map and has not been re-run with the cubic one (docs/agents.md).
 VBSHover-v0:
   n_envs: 16
   n_timesteps: !!float 3e6
@@ -18,7 +19,6 @@ VBSHover-v0:
   policy_kwargs: "dict(net_arch=[256, 256], log_std_init=-1.0)"
   env_kwargs:
     action_mode: heave_trim
-    setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
   stagger: true

@@ -1,8 +1,10 @@
 # PPO with torchrl on VBSHover-v0 (GymWrapper over the native vector env, same-step autoreset),
 # a plain MLP actor and critic; the same environment settings as ppo_mlp.yaml (docs/agents.md).
+# With the cubic set-point map this trainer (no staggered starts, no observation normalisation)
+# first learns to dive at about 4 M frames, hence 7 M.
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 4e6
+  n_timesteps: !!float 7e6
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5
