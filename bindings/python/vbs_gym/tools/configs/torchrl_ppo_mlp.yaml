@@ -1,10 +1,11 @@
 # PPO with torchrl on VBSHover-v0 (GymWrapper over the native vector env, same-step autoreset),
-# a plain MLP actor and critic; the same environment settings as ppo_mlp.yaml (docs/agents.md).
-# With the cubic set-point map this trainer (no staggered starts, no observation normalisation)
-# first learns to dive at about 4 M frames, hence 7 M.
+# a plain MLP actor and critic; the environment settings of ppo_mlp.yaml but its cubic set-point
+# map. With setpoint_exponent 3 this trainer (no staggered starts, no observation normalisation)
+# learned to dive only after about 4 M frames and held no target well within 7 M (30 minutes),
+# so it keeps the linear map it learned with (docs/agents.md).
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 7e6
+  n_timesteps: !!float 4e6
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5
@@ -19,7 +20,6 @@ VBSHover-v0:
   hidden: [64, 64]
   env_kwargs:
     action_mode: heave_trim
-    setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
   eval_freq: 500000
