@@ -63,10 +63,10 @@ pub struct Action {
     /// Fraction of the ballast error the loop asks the pump to move in one control period
     /// (1: all of it, at up to the maximum flow).
     pub ballast_gain: f64,
-    /// Odd-power shaping of the set-point actions: each action entry a becomes
-    /// sign(a) |a|^p before it sets a ballast target (1: linear). With p = 3 the set-points are
-    /// fine near neutral, where the vehicle hovers, and still reach the whole tank at |a| = 1.
-    /// Flow mode ignores it.
+    /// Power shaping of the set-point actions: each action entry a becomes sign(a) |a|^p
+    /// before it sets a ballast target (1: linear). With p = 3 the set-points are fine near
+    /// neutral, where the vehicle hovers, and still reach the whole tank at |a| = 1. Flow mode
+    /// takes no shaping and refuses any p but 1.
     #[serde(default = "default_setpoint_exponent")]
     pub setpoint_exponent: u32,
 }

@@ -61,14 +61,17 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
         }
         let a = &self.params.action;
         let cap = self.params.vbs.tank_capacity;
-        let shaped = action.map(|x| shape_setpoint(x, a.setpoint_exponent));
+        let shape = |x: f64| shape_setpoint(x, a.setpoint_exponent);
         let setpoints = match a.mode {
             ActionMode::Flow => return (action, action),
-            ActionMode::Ballast => [shaped[0] * cap, shaped[1] * cap],
-            ActionMode::HeaveTrim => [
-                (shaped[0] + shaped[1]).clamp(-1.0, 1.0) * cap,
-                (shaped[0] - shaped[1]).clamp(-1.0, 1.0) * cap,
-            ],
+            ActionMode::Ballast => [shape(action[0]) * cap, shape(action[1]) * cap],
+            ActionMode::HeaveTrim => {
+                let (heave, trim) = (shape(action[0]), shape(action[1]));
+                [
+                    (heave + trim).clamp(-1.0, 1.0) * cap,
+                    (heave - trim).clamp(-1.0, 1.0) * cap,
+                ]
+            }
         };
         let measured = [lane.measured_ballast1, lane.measured_ballast2];
         let per_period = self.pump.max_flow * self.params.timing.control_period;
