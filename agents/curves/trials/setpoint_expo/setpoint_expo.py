@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import pickle
 import sys
 import time
 
@@ -32,6 +31,11 @@ import numpy as np
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", ".."))
 CONFIG = os.path.join(REPO, "agents", "configs", "ppo_mlp.yaml")
+
+# The evaluation helpers (VecNormalize statistics, the pump-on fraction, the table) are the
+# set-point-delta trial's, beside this one.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "setpoint_delta"))
+from setpoint_delta import fmt_rows, load_stats, normalizer, run_eval  # noqa: E402
 
 
 def expo(a: np.ndarray, p: float) -> np.ndarray:
@@ -62,22 +66,6 @@ def make_wrapper():
 # Evaluation policies (vbs_gym.evaluate's callable protocol: a class taking the env, with act/reset)
 
 
-def load_stats(path):
-    with open(path, "rb") as f:
-        return pickle.load(f)
-
-
-def normalizer(stats):
-    rms = stats.obs_rms
-    eps = getattr(stats, "epsilon", 1e-8)
-    clip = getattr(stats, "clip_obs", 10.0)
-
-    def f(x):
-        return np.clip((x - rms.mean) / np.sqrt(rms.var + eps), -clip, clip).astype(np.float32)
-
-    return f
-
-
 def expo_policy_class(model, norm, p):
     """A batched policy for vbs_gym.evaluate (the env is in heave_trim mode)."""
 
@@ -94,53 +82,6 @@ def expo_policy_class(model, norm, p):
 
     ExpoPolicy.__name__ = "setpoint_expo"
     return ExpoPolicy
-
-
-def pump_on_fraction(tr, max_flow):
-    """Fraction of hover steps (live, after the first arrival within 1 m) with a pump running."""
-    on, tot = 0, 0
-    for i in range(tr.depth.shape[1]):
-        live = tr.live[:, i]
-        e = tr.depth[live, i] - tr.target[i]
-        arr = np.flatnonzero(np.abs(e) <= 1.0)
-        if arr.size == 0:
-            continue
-        f = tr.pump_flow[live, i][arr[0]:]
-        run = np.any(np.abs(f) > 0.01 * max_flow, axis=1)
-        on += int(run.sum())
-        tot += run.size
-    return on / tot if tot else float("nan")
-
-
-def run_eval(policies, scenarios, episodes, seed, env_kwargs=None):
-    """policies: list of (label, spec, env_kwargs). Rows with the pump-on fraction added."""
-    from vbs_gym.evaluation import evaluate
-
-    rows = []
-    for label, spec, kw in policies:
-        res = evaluate([spec], list(scenarios), episodes=episodes, seed=seed, progress=False,
-                       env_kwargs=kw, keep_traces=True)
-        for r in res.rows:
-            tr = res.traces[(r["policy"], r["scenario"])]
-            rows.append({
-                "policy": label, "scenario": r["scenario"], "episodes": r["episodes"],
-                "depth_rmse_m": r["depth_rmse_m"], "energy_wh": r["energy_wh"],
-                "success_rate": r["success_rate"], "pump_on_hover": pump_on_fraction(tr, tr.max_flow),
-                "pump_reversals": r["pump_reversals"], "mean_return": r["mean_return"],
-                "depth_rmse_m_ci95": r.get("depth_rmse_m_ci95"), "energy_wh_ci95": r.get("energy_wh_ci95"),
-                "arrived_rate": r.get("arrived_rate"),
-            })
-    return rows
-
-
-def fmt_rows(rows):
-    lines = [f"{'policy':<24} {'scenario':<14} {'rmse_m':>7} {'energy_Wh':>9} {'success':>7} {'pump_on':>7} {'revs':>6} {'return':>8}"]
-    for r in rows:
-        f = lambda v, d: "-" if v is None else f"{v:.{d}f}"  # noqa: E731
-        lines.append(f"{r['policy']:<24} {r['scenario']:<14} {f(r['depth_rmse_m'], 3):>7} {f(r['energy_wh'], 2):>9} "
-                     f"{f(r['success_rate'], 2):>7} {f(r['pump_on_hover'], 3):>7} {f(r['pump_reversals'], 0):>6} "
-                     f"{f(r['mean_return'], 1):>8}")
-    return "\n".join(lines)
 
 
 # ---------------------------------------------------------------------------------------------
