@@ -5,7 +5,20 @@
 
 The environment is ``GymWrapper(gym.make_vec("VBSHover-v0", num_envs=N,
 autoreset_mode="SameStep", ...))`` (the Rust core steps the batch), with a ``RewardScaling``
-and a ``StepCounter`` transform. The policy is a TanhNormal ``ProbabilisticActor`` over an MLP,
+and a ``StepCounter`` transform. Config keys beside the PPO hyperparameters:
+
+- ``env_kwargs``: keywords of ``gym.make_vec`` for the training environments;
+- ``reward_scale``: the ``RewardScaling`` factor;
+- ``normalize_obs``: a running observation normaliser (torchrl's ``VecNormV2``, per entry
+  over the batch, then clipped to +-10 as SB3's ``VecNormalize`` does); the saved policy
+  carries the final statistics as a frozen first layer, so it takes the raw observation;
+- ``stagger``: start the environments at random points of an episode, as
+  :mod:`vbs_gym.tools.train`'s ``stagger`` does for SB3 (:class:`StaggeredStart`);
+- ``learning_rate``: a number, or ``lin_<x>`` for rl-zoo3's linear decay from x to 0;
+- ``log_std_init``, ``ortho_init``: SB3's actor (a state-independent scale, orthogonal
+  initialisation), see :func:`make_modules`;
+- ``critic_loss``: ``ClipPPOLoss``'s ``loss_critic_type`` (``"smooth_l1"``, the default, or
+  ``"l2"``, SB3's). The policy is a TanhNormal ``ProbabilisticActor`` over an MLP,
 the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
 ``GAE`` computes advantages, ``ClipPPOLoss`` is minimised over minibatches drawn without
 replacement from a ``LazyTensorStorage`` replay buffer.
@@ -30,39 +43,118 @@ import time
 import gymnasium as gym
 import numpy as np
 import torch
-from tensordict.nn import NormalParamExtractor, TensorDictModule, TensorDictSequential
+from tensordict.nn import AddStateIndependentNormalScale, NormalParamExtractor, TensorDictModule, TensorDictSequential
 from torch import nn
 try:  # torchrl >= 0.14 names the single-process collector Collector
     from torchrl.collectors import Collector
 except ImportError:  # pragma: no cover - older torchrl
     from torchrl.collectors import SyncDataCollector as Collector
 from torchrl.data import LazyTensorStorage, ReplayBuffer, SamplerWithoutReplacement
-from torchrl.envs import GymWrapper, RewardScaling, StepCounter, TransformedEnv
+from torchrl.envs import ClipTransform, GymWrapper, RewardScaling, StepCounter, TransformedEnv, VecNormV2
 from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
 from .train import default_config, load_config, policy_env_kwargs
 
+OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 
-def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int):
+
+class StaggeredStart(gym.vector.VectorWrapper):
+    """On a full reset, step the batch with zero commands and reset environment ``i`` so that
+    it ends ``k_i`` steps into a fresh episode, ``k_i`` uniform over the horizon (its own
+    generator, seeded). The vehicles rest at the surface meanwhile, so this only shortens the
+    first episode of each, and one collection holds dives and hovering alike. Partial resets
+    (``options["reset_mask"]``) pass through."""
+
+    def __init__(self, env: gym.vector.VectorEnv, horizon: int, seed: int | None = None):
+        super().__init__(env)
+        self.horizon = int(horizon)
+        self.rng = np.random.default_rng(seed)
+
+    @property
+    def autoreset_mode(self):  # torchrl's GymWrapper reads it off the env it is given
+        return self.env.autoreset_mode
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        if options and "reset_mask" in options:
+            return obs, info
+        k = self.rng.integers(0, self.horizon, size=self.num_envs)
+        at = int(k.max()) - k  # the step at which environment i gets its fresh reset
+        zero = np.zeros(self.action_space.shape, dtype=np.float32)
+        for step in range(int(k.max()) + 1):
+            mask = at == step
+            if mask.any():
+                r_obs, _ = self.env.reset(options={"reset_mask": mask})
+            if step == int(k.max()):
+                obs = np.where(mask[:, None], r_obs, obs)
+                break
+            obs, *_ = self.env.step(zero)
+        return obs, info
+
+
+def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, normalize_obs: bool = False,
+             stagger: bool = False):
     kw = dict(env_kwargs)
     if isinstance(kw.get("target_depth"), list):
         kw["target_depth"] = tuple(kw["target_depth"])
-    base = GymWrapper(gym.make_vec("VBSHover-v0", num_envs=n_envs, autoreset_mode="SameStep", **kw))
-    env = TransformedEnv(base, RewardScaling(loc=0.0, scale=reward_scale))
+    vec = gym.make_vec("VBSHover-v0", num_envs=n_envs, autoreset_mode="SameStep", **kw)
+    if stagger:
+        vec = StaggeredStart(vec, vec.max_episode_steps, seed=seed)
+    env = TransformedEnv(GymWrapper(vec), RewardScaling(loc=0.0, scale=reward_scale))
+    if normalize_obs:
+        env.append_transform(VecNormV2(in_keys=["observation"], reduce_batch_dims=True))
+        # As SB3's VecNormalize: an entry that has barely varied yet cannot blow up.
+        env.append_transform(ClipTransform(in_keys=["observation"], low=-OBS_CLIP, high=OBS_CLIP))
     env.append_transform(StepCounter())
     env.set_seed(seed)
     return env
 
 
-def make_modules(env, hidden):
+def observation_norm(env) -> tuple[torch.Tensor, torch.Tensor] | None:
+    """The (loc, scale) of the env's running observation normaliser, or None without one."""
+    for t in env.transform:
+        if isinstance(t, VecNormV2):
+            norm = t.to_observation_norm()
+            return norm.loc.detach().clone(), norm.scale.detach().clone().clamp_min(norm.eps)
+    return None
+
+
+def normalised_actor(actor_net: nn.Module, loc: torch.Tensor, scale: torch.Tensor) -> nn.Module:
+    """``actor_net`` behind the normaliser it was trained with, frozen: a diagonal
+    ``nn.Linear`` computing (x - loc) / scale, then the clip to +-OBS_CLIP, so the module
+    takes the raw observation (library classes only, for ``torch.load``)."""
+    import copy
+
+    n = loc.numel()
+    affine = nn.Linear(n, n)
+    with torch.no_grad():
+        affine.weight.copy_(torch.diag(1.0 / scale))
+        affine.bias.copy_(-loc / scale)
+    return nn.Sequential(affine, nn.Hardtanh(-OBS_CLIP, OBS_CLIP), copy.deepcopy(actor_net))
+
+
+def make_modules(env, hidden, *, log_std_init: float | None = None, ortho_init: bool = False):
+    """TanhNormal actor and value critic, MLPs with tanh. By default the actor's last layer
+    gives loc and a state-dependent scale (torchrl's tutorial). With ``log_std_init`` the
+    scale is one learned parameter per action entry, exp(log_std_init) at the start (SB3's
+    PPO); with ``ortho_init`` the layers start orthogonal with SB3's gains (sqrt 2 hidden,
+    0.01 for the actor's output, so the untrained mean is near 0 everywhere, 1 for the
+    critic's)."""
     n_obs = env.observation_spec["observation"].shape[-1]
     n_act = env.action_spec.shape[-1]
-    actor_net = nn.Sequential(
-        MLP(in_features=n_obs, out_features=2 * n_act, num_cells=list(hidden), activation_class=nn.Tanh),
-        NormalParamExtractor(scale_mapping="biased_softplus_0.4"),
-    )
+    if log_std_init is None:
+        mlp = MLP(in_features=n_obs, out_features=2 * n_act, num_cells=list(hidden), activation_class=nn.Tanh)
+        actor_net = nn.Sequential(mlp, NormalParamExtractor(scale_mapping="biased_softplus_0.4"))
+    else:
+        mlp = MLP(in_features=n_obs, out_features=n_act, num_cells=list(hidden), activation_class=nn.Tanh)
+        actor_net = nn.Sequential(mlp, AddStateIndependentNormalScale(n_act, scale_mapping="exp",
+                                                                      init_value=float(log_std_init)))
+    critic_mlp = MLP(in_features=n_obs, out_features=1, num_cells=list(hidden), activation_class=nn.Tanh)
+    if ortho_init:
+        _orthogonal(mlp, 0.01)
+        _orthogonal(critic_mlp, 1.0)
     actor_module = TensorDictModule(actor_net, in_keys=["observation"], out_keys=["loc", "scale"])
     actor = ProbabilisticActor(
         actor_module,
@@ -72,11 +164,17 @@ def make_modules(env, hidden):
         distribution_kwargs={"low": -1.0, "high": 1.0},
         return_log_prob=True,
     )
-    critic = ValueOperator(
-        MLP(in_features=n_obs, out_features=1, num_cells=list(hidden), activation_class=nn.Tanh),
-        in_keys=["observation"],
-    )
+    critic = ValueOperator(critic_mlp, in_keys=["observation"])
     return actor_net, actor, critic
+
+
+def _orthogonal(mlp: nn.Module, out_gain: float) -> None:
+    """SB3's initialisation: orthogonal weights (gain sqrt 2, the last layer ``out_gain``),
+    zero biases."""
+    layers = [m for m in mlp.modules() if isinstance(m, nn.Linear)]
+    for i, layer in enumerate(layers):
+        nn.init.orthogonal_(layer.weight, gain=out_gain if i == len(layers) - 1 else np.sqrt(2))
+        nn.init.zeros_(layer.bias)
 
 
 def deterministic_policy(actor_net: nn.Module) -> TensorDictSequential:
@@ -104,6 +202,19 @@ def evaluate_policy(actor_net, scenarios, episodes, env_kwargs=None):
                     env_kwargs=dict(env_kwargs or {}))
 
 
+def raw_observation_actor(actor_net: nn.Module, env) -> nn.Module:
+    """The actor network as it acts on the raw observation (the normaliser folded in)."""
+    norm = observation_norm(env)
+    return actor_net if norm is None else normalised_actor(actor_net, *norm)
+
+
+def _learning_rate(value) -> tuple[float, bool]:
+    """(initial rate, linear decay?) from a number or rl-zoo3's ``lin_<x>``."""
+    if isinstance(value, str) and value.startswith("lin_"):
+        return float(value[4:]), True
+    return float(value), False
+
+
 def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1, progress=False, n_envs=None,
           eval_freq=None):
     torch.set_num_threads(threads)
@@ -119,8 +230,10 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     os.makedirs(out, exist_ok=True)
     env_kwargs = dict(hp.get("env_kwargs") or {})
     policy_env = policy_env_kwargs(env_kwargs)
-    env = make_env(n, env_kwargs, float(hp.get("reward_scale", 1.0)), seed)
-    actor_net, actor, critic = make_modules(env, hp.get("hidden", [64, 64]))
+    env = make_env(n, env_kwargs, float(hp.get("reward_scale", 1.0)), seed,
+                   normalize_obs=bool(hp.get("normalize_obs", False)), stagger=bool(hp.get("stagger", False)))
+    actor_net, actor, critic = make_modules(env, hp.get("hidden", [64, 64]), log_std_init=hp.get("log_std_init"),
+                                            ortho_init=bool(hp.get("ortho_init", False)))
     actor(env.reset())  # initialise lazy shapes
     critic(env.reset())
 
@@ -132,9 +245,10 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
         entropy_bonus=float(hp.get("entropy_coeff", 0.0)) > 0,
         entropy_coeff=float(hp.get("entropy_coeff", 0.0)),
         critic_coeff=float(hp.get("critic_coeff", 0.5)),
-        loss_critic_type="smooth_l1",
+        loss_critic_type=str(hp.get("critic_loss", "smooth_l1")),
     )
-    optim = torch.optim.Adam(loss_module.parameters(), lr=float(hp.get("learning_rate", 3e-4)))
+    lr, lr_decay = _learning_rate(hp.get("learning_rate", 3e-4))
+    optim = torch.optim.Adam(loss_module.parameters(), lr=lr)
     ckw = {}
     try:  # torchrl 0.14 warns unless told whether to append the policy's transforms (none here)
         import inspect
@@ -167,6 +281,9 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     grad_clip = float(hp.get("max_grad_norm", 0.5))
     for data in collector:
         frames += data.numel()
+        if lr_decay:  # rl-zoo3's lin_<x>: x times the fraction of the run still to come
+            for group in optim.param_groups:
+                group["lr"] = lr * max(0.0, 1.0 - (frames - data.numel()) / total)
         with torch.no_grad():
             advantage(data)
         buffer.extend(data.reshape(-1))
@@ -190,7 +307,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
             bar.set_postfix(reward=f"{reward:.3f}")
         if ef and frames >= next_eval:
             next_eval += ef
-            res = evaluate_policy(actor_net, hp.get("eval_scenarios") or ["nominal"], int(hp.get("eval_episodes", 8)),
+            res = evaluate_policy(raw_observation_actor(actor_net, env), hp.get("eval_scenarios") or ["nominal"], int(hp.get("eval_episodes", 8)),
                                   policy_env)
             line = {"timesteps": frames, "wall_s": round(time.perf_counter() - t0, 1)}
             for r in res.rows:
@@ -208,11 +325,13 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     if writer is not None:
         writer.close()
     policy_path = os.path.join(out, "policy.pt")
-    policy = deterministic_policy(actor_net)
+    policy = deterministic_policy(raw_observation_actor(actor_net, env))
     # What the policy needs of the environments (its action mode), for `vbs-gym eval`.
     policy.vbs_env_kwargs = policy_env
     torch.save(policy, policy_path)
-    torch.save({"actor": actor.state_dict(), "critic": critic.state_dict(), "optim": optim.state_dict()},
+    norm = observation_norm(env)
+    torch.save({"actor": actor.state_dict(), "critic": critic.state_dict(), "optim": optim.state_dict(),
+                "observation_norm": None if norm is None else {"loc": norm[0], "scale": norm[1]}},
                os.path.join(out, "checkpoint.pt"))
     run = {"algo": "torchrl-ppo", "config": config, "seed": seed, "timesteps": frames, "n_envs": n,
            "wall_s": round(wall, 1), "policy": policy_path, "command": " ".join(sys.argv)}

@@ -1,0 +1,118 @@
+"""The torchrl trainer's pieces: staggered starts, the observation normaliser the saved policy
+carries, the learning-rate schedule (the training run itself is in test_agents.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("torchrl")
+
+import gymnasium as gym  # noqa: E402
+import torch  # noqa: E402
+
+import vbs_gym  # noqa: E402,F401
+from vbs_gym.tools import train_torchrl as trl  # noqa: E402
+
+
+def _vec(n, horizon):
+    return gym.make_vec("VBSHover-v0", num_envs=n, autoreset_mode="SameStep", max_episode_steps=horizon)
+
+
+def test_staggered_start_puts_each_env_its_own_number_of_steps_into_an_episode():
+    """Env i truncates after horizon - k_i further steps, k_i drawn from the wrapper's seeded
+    generator: the episodes of one batch no longer run in lockstep."""
+    n, horizon, seed = 12, 30, 5
+    env = trl.StaggeredStart(_vec(n, horizon), horizon, seed=seed)
+    k = np.random.default_rng(seed).integers(0, horizon, size=n)
+    assert len(set(k.tolist())) > 1
+    obs, _ = env.reset(seed=1)
+    assert obs.shape == (n, env.single_observation_space.shape[0])
+    first_end = np.full(n, -1)
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+    for step in range(1, horizon + 1):
+        _, _, terminated, truncated, _ = env.step(zero)
+        assert not terminated.any()
+        ended = truncated & (first_end < 0)
+        first_end[ended] = step
+    np.testing.assert_array_equal(first_end, horizon - k)
+    env.close()
+
+
+def test_staggered_start_passes_partial_resets_through():
+    n, horizon = 6, 20
+    env = trl.StaggeredStart(_vec(n, horizon), horizon, seed=0)
+    env.reset(seed=0)
+    mask = np.zeros(n, dtype=bool)
+    mask[2] = True
+    obs, _ = env.reset(options={"reset_mask": mask})
+    assert obs.shape[0] == n
+    # A partial reset is one reset, not a new warm-up: one step later only env 2 is 1 step in.
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+    k = np.random.default_rng(0).integers(0, horizon, size=n)
+    ends = {}
+    for step in range(1, horizon + 1):
+        _, _, _, truncated, _ = env.step(zero)
+        for i in np.flatnonzero(truncated):
+            ends.setdefault(int(i), step)
+    assert ends[2] == horizon
+    for i in range(n):
+        if i != 2:
+            assert ends[i] == horizon - k[i]
+    env.close()
+
+
+def test_normalised_actor_takes_the_raw_observation():
+    """The saved module computes actor(clip((x - loc) / scale, +-10)) from raw x."""
+    torch.manual_seed(0)
+    env = trl.make_env(8, {"max_episode_steps": 40}, 0.01, seed=0, normalize_obs=True, stagger=True)
+    env.rollout(30, break_when_any_done=False)
+    loc, scale = trl.observation_norm(env)
+    assert torch.all(scale > 0) and loc.shape == scale.shape == (14,)
+    actor_net, _, _ = trl.make_modules(env, [16, 16])
+    raw = torch.randn(64, 14) * 5
+    want = actor_net(((raw - loc) / scale).clamp(-trl.OBS_CLIP, trl.OBS_CLIP))
+    got = trl.normalised_actor(actor_net, loc, scale)(raw)
+    for w, g in zip(want, got):
+        torch.testing.assert_close(g, w, rtol=1e-5, atol=1e-5)
+    # Training goes on without the saved copy following it.
+    frozen = trl.normalised_actor(actor_net, loc, scale)
+    with torch.no_grad():
+        next(actor_net.parameters()).add_(1.0)
+    torch.testing.assert_close(frozen(raw)[0], got[0])
+    env.close()
+
+
+def test_no_normaliser_means_the_actor_itself():
+    env = trl.make_env(4, {"max_episode_steps": 40}, 1.0, seed=0)
+    assert trl.observation_norm(env) is None
+    actor_net, _, _ = trl.make_modules(env, [8])
+    assert trl.raw_observation_actor(actor_net, env) is actor_net
+    env.close()
+
+
+@pytest.mark.parametrize("value,want", [(3e-4, (3e-4, False)), ("1e-3", (1e-3, False)),
+                                        ("lin_3e-4", (3e-4, True))])
+def test_learning_rate_spec(value, want):
+    assert trl._learning_rate(value) == want
+
+
+def test_sb3_style_actor_starts_near_zero_with_the_given_scale():
+    """log_std_init: one scale per action entry, exp(log_std_init), whatever the observation;
+    ortho_init: the untrained mean is near 0 (SB3's 0.01 output gain) and biases are zero."""
+    torch.manual_seed(0)
+    env = trl.make_env(4, {"max_episode_steps": 40}, 1.0, seed=0)
+    actor_net, _, critic = trl.make_modules(env, [32, 32], log_std_init=-1.0, ortho_init=True)
+    obs = torch.randn(256, 14)
+    loc, scale = actor_net(obs)
+    torch.testing.assert_close(scale, torch.full_like(scale, float(np.exp(-1.0))))
+    assert loc.abs().max() < 0.1
+    default_net, _, _ = trl.make_modules(env, [32, 32])
+    d_loc, d_scale = default_net(obs)
+    assert d_loc.abs().max() > 0.1  # PyTorch's default init: the mean moves with the observation
+    assert d_scale.std() > 0  # and the scale is state-dependent
+    linears = [m for m in critic.modules() if isinstance(m, torch.nn.Linear)]
+    assert all(float(m.bias.abs().max()) == 0.0 for m in linears)
+    w = linears[0].weight.detach()
+    torch.testing.assert_close(w.T @ w, 2.0 * torch.eye(w.shape[1]), atol=1e-4, rtol=1e-4)  # orthogonal, gain sqrt 2
+    env.close()
