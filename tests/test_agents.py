@@ -86,7 +86,7 @@ def test_train_sac_script(tmp_path):
     ("torchrl_ppo.yaml", None),
     # The recommended plain-MLP config (docs/agents.md): the module keeps its action mode, and
     # the evaluation callback writes the curve.
-    ("torchrl_ppo_mlp.yaml", {"action_mode": "heave_trim"}),
+    ("torchrl_ppo_mlp.yaml", {"action_mode": "heave_trim", "setpoint_exponent": 3}),
 ])
 def test_train_torchrl_script(tmp_path, config, env_kwargs):
     """agents/train_torchrl.py: a few thousand frames; the saved deterministic module loads and
