@@ -18,13 +18,16 @@ and a ``StepCounter`` transform. Config keys beside the PPO hyperparameters:
 - ``log_std_init``, ``ortho_init``: SB3's actor (a state-independent scale, orthogonal
   initialisation), see :func:`make_modules`;
 - ``critic_loss``: ``ClipPPOLoss``'s ``loss_critic_type`` (``"smooth_l1"``, the default, or
-  ``"l2"``, SB3's). The policy is a TanhNormal ``ProbabilisticActor`` over an MLP,
-the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
+  ``"l2"``, SB3's).
+
+The last six are off by default (the packaged ``torchrl_ppo.yaml``), and
+``torchrl_ppo_mlp.yaml`` sets them all. The policy is a TanhNormal ``ProbabilisticActor`` over
+an MLP, the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
 ``GAE`` computes advantages, ``ClipPPOLoss`` is minimised over minibatches drawn without
 replacement from a ``LazyTensorStorage`` replay buffer.
 
-Writes OUT/policy.pt: a deterministic ``TensorDictSequential`` (observation -> tanh(loc) =
-action), saved with ``torch.save``, which ``vbs-gym eval --policy OUT/policy.pt`` runs;
+Writes OUT/policy.pt: a deterministic ``TensorDictSequential`` (raw observation -> the frozen
+normaliser, if any -> tanh(loc) = action), saved with ``torch.save``, which ``vbs-gym eval --policy OUT/policy.pt`` runs;
 OUT/checkpoint.pt (actor, critic and optimiser state dicts), OUT/eval.jsonl, OUT/run.json,
 and TensorBoard scalars in OUT/tb.
 
@@ -307,8 +310,8 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
             bar.set_postfix(reward=f"{reward:.3f}")
         if ef and frames >= next_eval:
             next_eval += ef
-            res = evaluate_policy(raw_observation_actor(actor_net, env), hp.get("eval_scenarios") or ["nominal"], int(hp.get("eval_episodes", 8)),
-                                  policy_env)
+            res = evaluate_policy(raw_observation_actor(actor_net, env), hp.get("eval_scenarios") or ["nominal"],
+                                  int(hp.get("eval_episodes", 8)), policy_env)
             line = {"timesteps": frames, "wall_s": round(time.perf_counter() - t0, 1)}
             for r in res.rows:
                 for m in ("depth_rmse_m", "energy_wh", "success_rate", "mean_return"):
