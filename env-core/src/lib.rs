@@ -50,6 +50,7 @@ pub mod pump;
 pub mod quadrature;
 pub mod rng;
 pub mod sensors;
+pub mod tanh;
 pub mod throughput;
 pub mod trig;
 

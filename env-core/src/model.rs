@@ -55,11 +55,12 @@ impl WaterColumn {
         }
     }
 
-    /// rho(z) (kg/m^3).
+    /// rho(z) (kg/m^3). The tanh is libm's in its branch-free form (the same bits), so that a
+    /// lane loop over it vectorises.
     #[inline(always)]
     pub fn density(&self, surface_density: f64, z: f64) -> f64 {
         match self.pycnocline {
-            Some((jump, centre, thickness)) => surface_density + jump * libm::tanh((z - centre) / thickness),
+            Some((jump, centre, thickness)) => surface_density + jump * crate::tanh::tanh((z - centre) / thickness),
             None => surface_density,
         }
     }

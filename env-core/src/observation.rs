@@ -260,10 +260,11 @@ impl Scales {
     #[inline(always)]
     fn scale_entry(&self, e: Entry, m: &Measured) -> f32 {
         let x = m.value(e) / self.of(e);
-        // libm's tanh, not the platform's: glibc picks its tanh/expm1 by the CPU's features,
-        // so the same binary could round differently on another machine.
+        // libm's tanh (in its branch-free form, the same bits), not the platform's: glibc picks
+        // its tanh/expm1 by the CPU's features, so the same binary could round differently on
+        // another machine.
         (if e.saturates() {
-            libm::tanh(x)
+            crate::tanh::tanh(x)
         } else {
             x.clamp(-1.0, 1.0)
         }) as f32

@@ -129,9 +129,65 @@ pub fn asin_unit(u: f64) -> f64 {
     }
 }
 
+/// [`asin_unit`] of every lane of a block, bit for bit, an operation at a time (so that each
+/// statement is several independent vectors, see `ClosedMoments::cumulative_block`).
+#[inline(always)]
+pub fn asin_unit_block(u: &crate::model::Lanes) -> crate::model::Lanes {
+    use crate::model::LANES;
+    let mut z = [0.0; LANES];
+    let mut p = [0.0; LANES];
+    let mut q = [0.0; LANES];
+    let mut a = [0.0; LANES];
+    for l in 0..LANES {
+        z[l] = if u[l] > 0.5 { 0.5 * (1.0 - u[l]) } else { u[l] * u[l] };
+    }
+    for l in 0..LANES {
+        let z = z[l];
+        p[l] = z * (PS0 + z * (PS1 + z * (PS2 + z * (PS3 + z * (PS4 + z * PS5)))));
+    }
+    for l in 0..LANES {
+        let z = z[l];
+        q[l] = 1.0 + z * (QS1 + z * (QS2 + z * (QS3 + z * QS4)));
+    }
+    for l in 0..LANES {
+        let v = if u[l] > 0.5 { z[l].sqrt() } else { u[l] };
+        a[l] = v + v * (p[l] / q[l]);
+    }
+    for l in 0..LANES {
+        a[l] = if u[l] > 0.5 {
+            std::f64::consts::FRAC_PI_2 - 2.0 * a[l]
+        } else {
+            a[l]
+        };
+    }
+    a
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn asin_block_gives_each_lane_the_bits_of_asin_unit() {
+        use crate::model::LANES;
+        let us: Vec<f64> = (0..=64 * LANES)
+            .map(|i| i as f64 / (64 * LANES) as f64)
+            .chain([0.5, 0.5 + f64::EPSILON, 0.5 - f64::EPSILON / 2.0, 1.0, f64::NAN])
+            .collect();
+        for chunk in us.chunks(LANES) {
+            let mut u = [0.0; LANES];
+            u[..chunk.len()].copy_from_slice(chunk);
+            let a = asin_unit_block(&u);
+            for l in 0..LANES {
+                let want = asin_unit(u[l]);
+                assert!(
+                    a[l].to_bits() == want.to_bits() || (a[l].is_nan() && want.is_nan()),
+                    "asin({})",
+                    u[l]
+                );
+            }
+        }
+    }
 
     #[test]
     fn agrees_with_libm_to_an_ulp_or_two() {

@@ -23,7 +23,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::Hull;
-use crate::trig::asin_unit;
+use crate::model::{Lanes, LANES};
+use crate::trig::{asin_unit, asin_unit_block};
 
 /// Coefficients of y^1 .. y^7 of a tail moment: b has degree n_t <= 3, times xi^k (k <= 3),
 /// integrated: degree 7 at most.
@@ -137,6 +138,85 @@ impl ClosedMoments {
         }
         out
     }
+}
+
+impl ClosedMoments {
+    /// [`Self::cumulative`] of every lane of a block, bit for bit, written one operation at a
+    /// time over all the lanes: each statement is then several independent vectors (four
+    /// AVX-512 registers), where one loop over the whole formula compiled to one vector per
+    /// iteration, a dependency chain of two square roots and a division that the core could
+    /// not overlap. Lanes past the caller's count are evaluated too (on whatever they hold).
+    #[inline(always)]
+    pub fn cumulative_block(&self, x: &Lanes, out: &mut [Lanes; 4]) {
+        let mut y_tail = [0.0; LANES];
+        let mut y_mid = [0.0; LANES];
+        let mut u = [0.0; LANES];
+        for l in 0..LANES {
+            y_tail[l] = x[l].clamp(self.x_tail, self.x_joint_aft) - self.x_tail;
+        }
+        for l in 0..LANES {
+            y_mid[l] = x[l].clamp(self.x_joint_aft, self.x_joint_fwd) - self.x_joint_aft;
+        }
+        for l in 0..LANES {
+            u[l] = ((x[l].clamp(self.x_joint_fwd, self.x_tip) - self.x_joint_fwd) * self.inv_nose_length).min(1.0);
+        }
+        let j = nose_integrals_block(&u);
+        for k in 0..4 {
+            let n = &self.nose[k];
+            let tail = horner_block(&self.tail[k], &y_tail);
+            let mid = horner_block(&self.mid[k], &y_mid);
+            for l in 0..LANES {
+                out[k][l] = tail[l] + mid[l] + (n[0] * j[0][l] + n[1] * j[1][l] + n[2] * j[2][l] + n[3] * j[3][l]);
+            }
+        }
+    }
+}
+
+/// [`nose_integrals`] of every lane, an operation at a time.
+#[inline(always)]
+fn nose_integrals_block(u: &Lanes) -> [Lanes; 4] {
+    let mut c = [0.0; LANES];
+    let mut s = [0.0; LANES];
+    let mut s3 = [0.0; LANES];
+    for l in 0..LANES {
+        c[l] = ((1.0 - u[l]) * (1.0 + u[l])).max(0.0);
+    }
+    for l in 0..LANES {
+        s[l] = c[l].sqrt();
+    }
+    for l in 0..LANES {
+        s3[l] = c[l] * s[l];
+    }
+    let a = asin_unit_block(u);
+    let mut j = [[0.0; LANES]; 4];
+    for l in 0..LANES {
+        j[0][l] = 0.5 * (u[l] * s[l] + a[l]);
+    }
+    for l in 0..LANES {
+        j[1][l] = (1.0 - s3[l]) * (1.0 / 3.0);
+    }
+    for l in 0..LANES {
+        j[2][l] = (a[l] - u[l] * s[l] * (1.0 - 2.0 * u[l] * u[l])) * 0.125;
+    }
+    for l in 0..LANES {
+        j[3][l] = (2.0 / 15.0 - s3[l] * (1.0 / 3.0)) + c[l] * s3[l] * 0.2;
+    }
+    j
+}
+
+/// [`horner`] of every lane.
+#[inline(always)]
+fn horner_block<const N: usize>(c: &[f64; N], y: &Lanes) -> Lanes {
+    let mut acc = [c[N - 1]; LANES];
+    for i in (0..N - 1).rev() {
+        for l in 0..LANES {
+            acc[l] = c[i] + y[l] * acc[l];
+        }
+    }
+    for l in 0..LANES {
+        acc[l] *= y[l];
+    }
+    acc
 }
 
 /// [J_0, J_1, J_2, J_3](u) of the module's doc, u in [0, 1].
@@ -304,6 +384,45 @@ mod tests {
             );
         }
         assert!(!c.is_off_hull(f64::NAN) && !c.is_off_hull(0.0) && !c.is_off_hull(cb - 1e-9));
+    }
+
+    #[test]
+    fn the_block_form_gives_each_lane_the_bits_of_the_scalar_one() {
+        for tail_exponent in [1.0, 2.0, 3.0] {
+            let mut h = Params::auv().hull;
+            h.tail_exponent = tail_exponent;
+            let cb = HullGeometry::new(&h).cb_from_nose;
+            let c = ClosedMoments::new(&h, cb).unwrap();
+            // Points on every piece, at the joints, off the hull either side, and a NaN.
+            let xs: Vec<f64> = (0..=10 * LANES)
+                .map(|i| cb - h.length - 0.2 + (h.length + 0.4) * i as f64 / (10 * LANES) as f64)
+                .chain([
+                    cb,
+                    cb - h.nose_length,
+                    cb - h.nose_length - h.mid_length,
+                    cb - h.length,
+                    f64::NAN,
+                ])
+                .collect();
+            for chunk in xs.chunks(LANES) {
+                let mut x = [0.0; LANES];
+                x[..chunk.len()].copy_from_slice(chunk);
+                let mut out = [[0.0; LANES]; 4];
+                c.cumulative_block(&x, &mut out);
+                for l in 0..LANES {
+                    let want = c.cumulative(x[l]);
+                    for k in 0..4 {
+                        assert!(
+                            out[k][l].to_bits() == want[k].to_bits() || (out[k][l].is_nan() && want[k].is_nan()),
+                            "n_t {tail_exponent}, k {k}, x {}: {} vs {}",
+                            x[l],
+                            out[k][l],
+                            want[k]
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -98,9 +98,11 @@ impl DragIntegrals {
                 // Two loops on purpose: one shared helper taking the moments as a closure ran
                 // the whole stepper at 0.55x (measured), the lane loop no longer vectorised.
                 if any_on_hull {
+                    let mut lower = [[0.0; LANES]; 4];
+                    c.cumulative_block(&split, &mut lower);
                     for l in 0..count {
-                        let lower = c.cumulative(split[l]);
-                        (force[l], moment[l]) = from_moments(&lower, c.total(), w_r[l], qe[l]);
+                        let f = [lower[0][l], lower[1][l], lower[2][l], lower[3][l]];
+                        (force[l], moment[l]) = from_moments(&f, c.total(), w_r[l], qe[l]);
                     }
                 } else {
                     for l in 0..count {
