@@ -111,6 +111,32 @@ impl Auv {
         }
     }
 
+    /// The density, displaced volume and relative heave velocity of lanes `0..count`, with the
+    /// density law given. The water column's option is the same for every lane, so the caller
+    /// picks it once and each loop is free of branches: in one loop over both cases the
+    /// compiler evaluated the pycnocline's tanh (two divisions) in every lane and selected,
+    /// about a tenth of the stepper's time without a pycnocline.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn water_column(
+        &self,
+        c: &BlockConditions,
+        s: &[Lanes; 6],
+        t: &Lanes,
+        density: impl Fn(f64, f64) -> f64,
+        rho: &mut Lanes,
+        volume: &mut Lanes,
+        w_r: &mut Lanes,
+        count: usize,
+    ) {
+        let count = count.min(LANES);
+        for l in 0..count {
+            rho[l] = density(c.water_density[l], s[Z][l]);
+            volume[l] = self.water.volume(self.geometry.volume, c.water_density[l], s[Z][l]);
+            w_r[l] = s[W][l] - self.water.current(&c.lane(l), t[l]);
+        }
+    }
+
     /// Cross-flow drag sums for relative heave velocity w_r and pitch rate q, per unit
     /// (1/2 rho C_D): (integral of b w_l|w_l| dx, integral of b w_l|w_l| x dx).
     #[inline(always)]
@@ -200,10 +226,27 @@ impl Dynamics for Auv {
         let mut rho = [0.0; LANES];
         let mut volume = [0.0; LANES];
         let mut w_r = [0.0; LANES];
-        for l in 0..count {
-            rho[l] = self.water.density(c.water_density[l], s[Z][l]);
-            volume[l] = self.water.volume(self.geometry.volume, c.water_density[l], s[Z][l]);
-            w_r[l] = s[W][l] - self.water.current(&c.lane(l), t[l]);
+        match self.water.pycnocline {
+            None => self.water_column(
+                c,
+                s,
+                t,
+                |surface_density, _| surface_density,
+                &mut rho,
+                &mut volume,
+                &mut w_r,
+                count,
+            ),
+            Some(_) => self.water_column(
+                c,
+                s,
+                t,
+                |surface_density, z| self.water.density(surface_density, z),
+                &mut rho,
+                &mut volume,
+                &mut w_r,
+                count,
+            ),
         }
         let mut drag_f = [0.0; LANES];
         let mut drag_m = [0.0; LANES];
