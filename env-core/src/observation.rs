@@ -75,8 +75,8 @@ pub const BUOY: [Entry; 9] = [
 /// layout, which the arrays' types check (an index past the end does not compile, and a missing
 /// one fails the `every_entry_is_written` test).
 macro_rules! unrolled {
-    ($scales:ident, $m:ident, $row:ident, $layout:ident, $($i:literal)*) => {
-        $($row[$i] = $scales.scale_entry($layout[$i], $m);)*
+    ($scales:ident, $m:ident, $fine:ident, $row:ident, $layout:ident, $($i:literal)*) => {
+        $($row[$i] = $scales.scale_entry($layout[$i], $m, $fine);)*
     };
 }
 
@@ -240,33 +240,50 @@ impl Scales {
     /// ratio), as f32, into `row`.
     #[inline]
     pub fn scale_into(&self, m: &Measured, row: &mut [f32]) {
+        let fine = self.fine_ratios(m).map(crate::tanh::tanh);
+        self.scale_into_with_fine(m, &fine, row);
+    }
+
+    /// The ratios whose tanh the fine entries hold: [depth error / its fine scale, heave
+    /// velocity / its fine scale]. The batched stepper takes the tanh of a block's ratios in a
+    /// lane loop (two divisions each: one lane at a time they were a chain the core waited on)
+    /// and passes them to [`Scales::scale_into_with_fine`].
+    #[inline(always)]
+    pub fn fine_ratios(&self, m: &Measured) -> [f64; 2] {
+        [
+            m.value(DepthErrorFine) / self.of(DepthErrorFine),
+            m.value(HeaveVelocityFine) / self.of(HeaveVelocityFine),
+        ]
+    }
+
+    /// [`Scales::scale_into`] given the fine entries' values, tanh of [`Scales::fine_ratios`]
+    /// (libm's tanh, in its branch-free form: glibc picks its tanh/expm1 by the CPU's
+    /// features, so the same binary could round differently on another machine).
+    #[inline]
+    pub fn scale_into_with_fine(&self, m: &Measured, fine: &[f64; 2], row: &mut [f32]) {
         // Unrolled per vehicle over its constant layout, so that each entry's match is resolved
         // at compile time: a loop over `layout(vehicle)` evaluated both matches at run time for
         // every entry of every row.
         match self.vehicle {
             Vehicle::Auv => {
                 let row: &mut [f32; AUV_OBS_DIM] = (&mut row[..AUV_OBS_DIM]).try_into().unwrap();
-                unrolled!(self, m, row, AUV, 0 1 2 3 4 5 6 7 8 9 10 11 12 13);
+                unrolled!(self, m, fine, row, AUV, 0 1 2 3 4 5 6 7 8 9 10 11 12 13);
             }
             Vehicle::Buoy => {
                 let row: &mut [f32; BUOY_OBS_DIM] = (&mut row[..BUOY_OBS_DIM]).try_into().unwrap();
-                unrolled!(self, m, row, BUOY, 0 1 2 3 4 5 6 7 8);
+                unrolled!(self, m, fine, row, BUOY, 0 1 2 3 4 5 6 7 8);
             }
         }
     }
 
-    /// One entry divided by its scale and clipped to [-1, 1] (the fine entries: tanh of the
-    /// ratio), as f32.
+    /// One entry divided by its scale and clipped to [-1, 1], as f32; the fine entries are
+    /// given.
     #[inline(always)]
-    fn scale_entry(&self, e: Entry, m: &Measured) -> f32 {
-        let x = m.value(e) / self.of(e);
-        // libm's tanh (in its branch-free form, the same bits), not the platform's: glibc picks
-        // its tanh/expm1 by the CPU's features, so the same binary could round differently on
-        // another machine.
-        (if e.saturates() {
-            crate::tanh::tanh(x)
-        } else {
-            x.clamp(-1.0, 1.0)
+    fn scale_entry(&self, e: Entry, m: &Measured, fine: &[f64; 2]) -> f32 {
+        (match e {
+            DepthErrorFine => fine[0],
+            HeaveVelocityFine => fine[1],
+            _ => (m.value(e) / self.of(e)).clamp(-1.0, 1.0),
         }) as f32
     }
 

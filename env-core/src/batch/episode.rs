@@ -183,14 +183,19 @@ pub(crate) fn observed(p: &Params, lane: &Lane, readings: &Readings) -> Readings
 /// mode), with the lane's last action and depth-error integral.
 #[inline]
 pub(crate) fn write_obs(p: &Params, scales: &Scales, lane: &Lane, readings: &Readings, row: &mut [f32]) {
+    scales.scale_into(&measured(p, lane, readings), row);
+}
+
+/// What [`write_obs`] scales into the row.
+#[inline(always)]
+pub(crate) fn measured(p: &Params, lane: &Lane, readings: &Readings) -> Measured {
     let readings = observed(p, lane, readings);
-    let measured = Measured {
+    Measured {
         depth_error: readings.depth - lane.target_depth,
         readings,
         last_command: [lane.last_command1, lane.last_command2],
         depth_error_integral: lane.depth_error_integral,
-    };
-    scales.scale_into(&measured, row);
+    }
 }
 
 /// After a step's readings: the ballast loop's readings and the depth-error integral, which

@@ -5,12 +5,12 @@
 // Lane loops index several arrays in step so that they vectorise.
 #![allow(clippy::needless_range_loop)]
 
-use super::episode::{note_readings, start_episode, write_obs, EpisodeDraws};
+use super::episode::{measured, note_readings, start_episode, EpisodeDraws};
 use super::output::{write_info, Dims, StepAccount, StepBuffers};
 use super::parallel::Chunk;
 use crate::layout::{Lane, BLOCK, BLOCK_LEN};
 use crate::model::{rk4_block_from, rk4_step_from, BlockConditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
-use crate::observation::Scales;
+use crate::observation::{Measured, Scales};
 use crate::params::{ActionMode, Params};
 use crate::pump::{Pump, PumpState};
 use crate::sensors::{self, Readings, Truth};
@@ -276,6 +276,10 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
     let mut normals = [[0.0; LANES]; 8];
     let lanes = (chunk.envs - first).min(BLOCK);
     sensors::reading_normals_block(&mut chunk.rngs[first..first + lanes], run, &p.sensors, &mut normals);
+    // Each lane's finish and its rows of the outputs; then the fine observation entries (two
+    // tanh per lane, each a chain of two divisions) in lane loops, then the observation rows.
+    let mut measured = [Measured::default(); BLOCK];
+    let mut ratios = [[0.0; LANES]; 2];
     for l in 0..BLOCK {
         if !run[l] {
             continue;
@@ -288,7 +292,7 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
             start_pumps: [start_pumps[0][l], start_pumps[1][l]],
             action: action[l],
         };
-        finish_and_write(
+        measured[l] = finish_and_write(
             k,
             &mut lane[l],
             &std::array::from_fn(|j| normals[j][l]),
@@ -296,7 +300,25 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
             &mut chunk.out,
             first + l,
         );
+        [ratios[0][l], ratios[1][l]] = k.scales.fine_ratios(&measured[l]);
         lane[l].store(block, l);
+    }
+    let mut fine = [[0.0; LANES]; 2];
+    for j in 0..2 {
+        for l in 0..count {
+            fine[j][l] = crate::tanh::tanh(ratios[j][l]);
+        }
+    }
+    let dim = k.dims.obs_dim;
+    for l in 0..count {
+        if run[l] {
+            let i = first + l;
+            k.scales.scale_into_with_fine(
+                &measured[l],
+                &[fine[0][l], fine[1][l]],
+                &mut chunk.out.obs[i * dim..(i + 1) * dim],
+            );
+        }
     }
 }
 
@@ -348,12 +370,15 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l:
         start_pumps,
         action,
     };
-    finish_and_write(k, &mut ln, &normals, advanced, &mut chunk.out, i);
+    let m = finish_and_write(k, &mut ln, &normals, advanced, &mut chunk.out, i);
+    let dim = k.dims.obs_dim;
+    k.scales.scale_into(&m, &mut chunk.out.obs[i * dim..(i + 1) * dim]);
     ln.store(block, l);
 }
 
 /// After the physics of environment `i` (its lane `ln`): finish it and write its rows of the
-/// outputs. The caller stores the lane back into its block.
+/// outputs but the observation; returns what the observation row shows (the caller scales it
+/// in). The caller stores the lane back into its block.
 #[inline(always)]
 fn finish_and_write<D: Dynamics>(
     k: &Kernel<'_, D>,
@@ -362,20 +387,13 @@ fn finish_and_write<D: Dynamics>(
     advanced: Advanced,
     out: &mut StepBuffers<'_>,
     i: usize,
-) {
-    let dim = k.dims.obs_dim;
+) -> Measured {
     let row = finish_lane(k, ln, normals, advanced);
-    write_obs(
-        k.params,
-        &k.scales,
-        ln,
-        &row.readings,
-        &mut out.obs[i * dim..(i + 1) * dim],
-    );
     out.reward[i] = row.reward;
     out.terminated[i] = row.terminated;
     out.truncated[i] = row.truncated;
     write_info(out, i, k.dims.tanks, ln, &row.account);
+    measured(k.params, ln, &row.readings)
 }
 
 /// Results of one lane's step besides its new state.
