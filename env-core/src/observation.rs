@@ -367,9 +367,10 @@ mod tests {
             let mut row = vec![f32::NAN; layout.len()];
             s.scale_into(&m, &mut row);
             for (i, &e) in layout.iter().enumerate() {
+                let fine = s.fine_ratios(&m).map(libm::tanh);
                 assert_eq!(
                     row[i].to_bits(),
-                    s.scale_entry(e, &m).to_bits(),
+                    s.scale_entry(e, &m, &fine).to_bits(),
                     "{:?} entry {i}",
                     p.vehicle
                 );
