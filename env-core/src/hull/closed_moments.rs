@@ -43,6 +43,11 @@ pub struct ClosedMoments {
     /// Per moment k: coefficients of y, y^2, ... (m^(2 + k - i) for y^i).
     tail: [[f64; TAIL_COEFFS]; 4],
     mid: [[f64; MID_COEFFS]; 4],
+    /// Per moment k: how many of its tail and mid-body coefficients count, up to the last
+    /// nonzero one (the rest are zeros of the hull's lower degree, which Horner's rule may skip
+    /// without changing a bit: c + y 0 = c for y >= 0).
+    tail_len: [usize; 4],
+    mid_len: [usize; 4],
     inv_nose_length: f64,
     /// Per moment k: the weights of J_0 .. J_3, 2 R L_n binom(k, j) x_joint_fwd^(k-j) L_n^j.
     nose: [[f64; 4]; 4],
@@ -88,6 +93,8 @@ impl ClosedMoments {
             x_joint_aft,
             x_joint_fwd,
             x_tip,
+            tail_len: tail.map(|c| significant(&c)),
+            mid_len: mid.map(|c| significant(&c)),
             tail,
             mid,
             inv_nose_length: 1.0 / h.nose_length,
@@ -163,8 +170,8 @@ impl ClosedMoments {
         let j = nose_integrals_block(&u);
         for k in 0..4 {
             let n = &self.nose[k];
-            let tail = horner_block(&self.tail[k], &y_tail);
-            let mid = horner_block(&self.mid[k], &y_mid);
+            let tail = horner_block(&self.tail[k][..self.tail_len[k]], &y_tail);
+            let mid = horner_block(&self.mid[k][..self.mid_len[k]], &y_mid);
             for l in 0..LANES {
                 out[k][l] = tail[l] + mid[l] + (n[0] * j[0][l] + n[1] * j[1][l] + n[2] * j[2][l] + n[3] * j[3][l]);
             }
@@ -204,11 +211,13 @@ fn nose_integrals_block(u: &Lanes) -> [Lanes; 4] {
     j
 }
 
-/// [`horner`] of every lane.
+/// [`horner`] of every lane, with the coefficients up to the last nonzero one (what
+/// [`significant`] counts): the bits of the full rule, since every skipped step is c + y 0 = c.
 #[inline(always)]
-fn horner_block<const N: usize>(c: &[f64; N], y: &Lanes) -> Lanes {
-    let mut acc = [c[N - 1]; LANES];
-    for i in (0..N - 1).rev() {
+fn horner_block(c: &[f64], y: &Lanes) -> Lanes {
+    let n = c.len();
+    let mut acc = [c[n - 1]; LANES];
+    for i in (0..n - 1).rev() {
         for l in 0..LANES {
             acc[l] = c[i] + y[l] * acc[l];
         }
@@ -217,6 +226,11 @@ fn horner_block<const N: usize>(c: &[f64; N], y: &Lanes) -> Lanes {
         acc[l] *= y[l];
     }
     acc
+}
+
+/// How many of the coefficients count: up to the last nonzero one (at least one).
+fn significant(c: &[f64]) -> usize {
+    c.iter().rposition(|&x| x != 0.0).map_or(1, |i| i + 1)
 }
 
 /// [J_0, J_1, J_2, J_3](u) of the module's doc, u in [0, 1].
