@@ -181,7 +181,6 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
     let dt = p.timing.physics_step;
     let cap = p.vbs.tank_capacity;
     let water = k.dynamics.water();
-    let mut lane = [Lane::default(); BLOCK];
     let mut s = [[0.0; LANES]; 6];
     let mut pumps = [[PumpState::default(); BLOCK]; 2];
     let mut cmd = [[0.0; BLOCK]; 2];
@@ -208,7 +207,6 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
         t0[l] = ln.steps * p.timing.control_period;
         payload_mass[l] = draws.payload_mass;
         payload_time[l] = draws.payload_time;
-        lane[l] = ln;
     }
     // The physics runs over lanes 0..count only: a lone environment costs one lane, not a block.
     let count = run.iter().rposition(|&r| r).map_or(0, |l| l + 1);
@@ -292,16 +290,20 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
             start_pumps: [start_pumps[0][l], start_pumps[1][l]],
             action: action[l],
         };
+        // Loaded again rather than kept from the start of the step: a block of lanes is 13 KB
+        // of stack, which with the RK4 stages' arrays outgrew the L1 cache; the first load
+        // reads only the fields the physics needs.
+        let mut ln = Lane::load(block, l);
         measured[l] = finish_and_write(
             k,
-            &mut lane[l],
+            &mut ln,
             &std::array::from_fn(|j| normals[j][l]),
             advanced,
             &mut chunk.out,
             first + l,
         );
         [ratios[0][l], ratios[1][l]] = k.scales.fine_ratios(&measured[l]);
-        lane[l].store(block, l);
+        ln.store(block, l);
     }
     let mut fine = [[0.0; LANES]; 2];
     for j in 0..2 {
