@@ -104,7 +104,7 @@ pub fn draw_biases(rng: &mut Stream, s: &Sensors, scale: f64) -> Biases {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn quantise(x: f64, e: &SensorError) -> f64 {
     if e.quantum > 0.0 {
         libm::round(x / e.quantum) * e.quantum
@@ -120,7 +120,7 @@ pub fn read(rng: &mut Stream, s: &Sensors, scale: f64, b: &Biases, t: &Truth) ->
 }
 
 /// [`read`] with the reading's normals already drawn ([`reading_normals`]).
-#[inline]
+#[inline(always)]
 pub fn read_with(n: &[f64; 8], s: &Sensors, scale: f64, b: &Biases, t: &Truth) -> Readings {
     if !s.enabled {
         return Readings {

@@ -164,7 +164,7 @@ pub(crate) fn start_episode(
 }
 
 /// What the observation shows: the readings (sensor mode) or the lane's true state (state mode).
-#[inline]
+#[inline(always)]
 pub(crate) fn observed(p: &Params, lane: &Lane, readings: &Readings) -> Readings {
     match p.observation.mode {
         ObservationMode::Sensors => *readings,
@@ -201,7 +201,7 @@ pub(crate) fn measured(p: &Params, lane: &Lane, readings: &Readings) -> Measured
 /// After a step's readings: the ballast loop's readings and the depth-error integral, which
 /// accumulates the observed error over the control period while it is within the band (so the
 /// dive does not wind it up) and is clamped to the limit.
-#[inline]
+#[inline(always)]
 pub(crate) fn note_readings(p: &Params, lane: &mut Lane, readings: &Readings, integrate: bool) {
     [lane.measured_ballast1, lane.measured_ballast2] = readings.ballast;
     if integrate {

@@ -409,7 +409,7 @@ struct Row {
 
 /// After the physics: the fault check, the clock, the lane's new state, the sensor readings and
 /// the reward.
-#[inline]
+#[inline(always)]
 fn finish_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, normals: &[f64; 8], a: Advanced) -> Row {
     let p = k.params;
     let (mut s, mut pumps, mut energy) = (a.state, a.pumps, a.energy);
