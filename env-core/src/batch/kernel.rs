@@ -290,9 +290,10 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
             start_pumps: [start_pumps[0][l], start_pumps[1][l]],
             action: action[l],
         };
-        // Loaded again rather than kept from the start of the step: a block of lanes is 13 KB
-        // of stack, which with the RK4 stages' arrays outgrew the L1 cache; the first load
-        // reads only the fields the physics needs.
+        // Loaded again rather than kept from the start of the step, which keeps a block of
+        // lanes (13 KB) off the stack; the first load reads only the fields the physics needs.
+        // (Measured neutral, 1.01x; splitting this loop in two, the finish and then the
+        // outputs, ran 0.96x.)
         let mut ln = Lane::load(block, l);
         measured[l] = finish_and_write(
             k,
