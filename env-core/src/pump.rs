@@ -192,10 +192,32 @@ impl Pump {
     /// order in the physics step; see BENCHMARKS.md.)
     #[inline(always)]
     pub fn limit(&self, flow: f64, moved: f64, ballast: f64, pressure: f64, pressure_end: f64, dt: f64) -> (f64, f64) {
+        self.limit_with(
+            flow,
+            moved,
+            ballast,
+            self.expel_limit(pressure),
+            self.expel_limit(pressure_end),
+            dt,
+        )
+    }
+
+    /// [`Pump::limit`] given the expelling limits at mid-step and at the end of the step
+    /// ([`Pump::expel_limit`] of `pressure` and `pressure_end`): the block computes them once
+    /// per lane for both pumps (each is a division).
+    #[inline(always)]
+    pub fn limit_with(
+        &self,
+        flow: f64,
+        moved: f64,
+        ballast: f64,
+        expel_limit: f64,
+        end_limit: f64,
+        dt: f64,
+    ) -> (f64, f64) {
         let mut mean = moved / dt;
         // A positive-displacement pump stalls against the head: cap the expelling flow.
-        let expel_limit = -self.max_flow * self.expel_fraction(pressure);
-        let flow = flow.max(-self.max_flow * self.expel_fraction(pressure_end));
+        let flow = flow.max(end_limit);
         mean = mean.max(expel_limit);
         // Flow stops at full and at empty.
         let hi = ((self.capacity - ballast) / dt).max(0.0);

@@ -228,11 +228,15 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
         let mut k1 = [[0.0; LANES]; 6];
         k.dynamics.derivatives_block(&c, &s, &flow, &t, &mut k1, count);
         let mut pressure_end = [0.0; LANES];
+        // The expelling limits of the head at mid-step (the floor the phases clip at) and at
+        // the end of the step, once for both pumps.
         let mut floor = [0.0; LANES];
+        let mut end_floor = [0.0; LANES];
         for l in 0..count {
             pressure[l] = water.pressure(c.water_density[l], s[Z][l] + 0.5 * dt * k1[Z][l]);
             pressure_end[l] = water.pressure(c.water_density[l], s[Z][l] + dt * k1[Z][l]);
             floor[l] = k.pump.expel_limit(pressure[l]);
+            end_floor[l] = k.pump.expel_limit(pressure_end[l]);
         }
         // The valve and slew phases: a lane loop for the pumps that only slew (most of them, most
         // of the time), then lane by lane for those whose valve is switching or must switch. The
@@ -255,12 +259,12 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
         }
         for tank in 0..D::TANKS {
             for l in 0..count {
-                let (end_flow, mean) = k.pump.limit(
+                let (end_flow, mean) = k.pump.limit_with(
                     pumps[tank][l].flow,
                     moved[tank][l],
                     s[M1 + tank][l],
-                    pressure[l],
-                    pressure_end[l],
+                    floor[l],
+                    end_floor[l],
                     dt,
                 );
                 pumps[tank][l].flow = end_flow;
