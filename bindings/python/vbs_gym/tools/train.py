@@ -51,6 +51,28 @@ CONFIG_DIR = Path(__file__).resolve().parent / "configs"
 # Training wrappers (SB3 imported lazily, so that ``vbs-gym --help`` does not import torch)
 
 
+def staggered_start(obs, num_envs: int, horizon: int, rng: np.random.Generator, step_zero, reset_masked):
+    """Stagger a freshly reset batch: draw k_i uniform over ``[0, horizon)`` and step the batch
+    with zero commands (``step_zero()``, returning the observations), resetting environment ``i``
+    (``reset_masked(mask)``, returning the observations of the whole batch) so that it ends
+    ``k_i`` steps into a fresh episode. Returns the batch's observations after the last step.
+    The vehicles rest at the surface meanwhile, so this only shortens the first episode of each;
+    one collection then holds dives and hovering alike. The SB3 trainer's ``StaggeredReset``
+    and the torchrl trainer's ``StaggeredStart`` are this on their two APIs."""
+    k = rng.integers(0, horizon, size=num_envs)
+    last = int(k.max())
+    at = last - k  # the step at which environment i gets its fresh reset
+    for step in range(last):
+        mask = at == step
+        if mask.any():
+            reset_masked(mask)
+        obs = step_zero()
+    mask = at == last
+    if mask.any():
+        obs = np.where(mask[:, None], reset_masked(mask), obs)
+    return obs
+
+
 def _wrappers():
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
@@ -90,20 +112,15 @@ def _wrappers():
             inner = self.venv
             while not isinstance(inner, VBSVecEnv):
                 inner = inner.venv  # down to VBSVecEnv (its .venv is the native vector env)
-            n = self.num_envs
-            k = self.rng.integers(0, self.horizon, size=n)
-            at = k.max() - k  # step at which env i gets its fresh reset
-            zero = np.zeros((n,) + self.action_space.shape, dtype=np.float32)
-            for step in range(int(k.max())):
-                mask = at == step
-                if mask.any():
-                    r_obs, _ = inner.venv.reset(options={"reset_mask": mask})
-                obs, _, _, _ = self.venv.step(zero)
-            mask = at == int(k.max())
-            if mask.any():
-                r_obs, _ = inner.venv.reset(options={"reset_mask": mask})
-                obs[mask] = r_obs[mask]
-            return obs
+            zero = np.zeros((self.num_envs,) + self.action_space.shape, dtype=np.float32)
+            return staggered_start(
+                obs,
+                self.num_envs,
+                self.horizon,
+                self.rng,
+                step_zero=lambda: self.venv.step(zero)[0],
+                reset_masked=lambda mask: inner.venv.reset(options={"reset_mask": mask})[0],
+            )
 
         def step_wait(self):
             return self.venv.step_wait()

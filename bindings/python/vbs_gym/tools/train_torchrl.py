@@ -58,7 +58,7 @@ from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from .train import default_config, load_config, policy_env_kwargs
+from .train import default_config, load_config, policy_env_kwargs, staggered_start
 
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 
@@ -83,18 +83,18 @@ class StaggeredStart(gym.vector.VectorWrapper):
         obs, info = self.env.reset(seed=seed, options=options)
         if options and "reset_mask" in options:
             return obs, info
-        k = self.rng.integers(0, self.horizon, size=self.num_envs)
-        at = int(k.max()) - k  # the step at which environment i gets its fresh reset
         zero = np.zeros(self.action_space.shape, dtype=np.float32)
-        for step in range(int(k.max()) + 1):
-            mask = at == step
-            if mask.any():
-                r_obs, _ = self.env.reset(options={"reset_mask": mask})
-            if step == int(k.max()):
-                obs = np.where(mask[:, None], r_obs, obs)
-                break
-            obs, *_ = self.env.step(zero)
-        return obs, info
+        return (
+            staggered_start(
+                obs,
+                self.num_envs,
+                self.horizon,
+                self.rng,
+                step_zero=lambda: self.env.step(zero)[0],
+                reset_masked=lambda mask: self.env.reset(options={"reset_mask": mask})[0],
+            ),
+            info,
+        )
 
 
 def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, normalize_obs: bool = False,
