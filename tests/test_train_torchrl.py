@@ -116,3 +116,34 @@ def test_sb3_style_actor_starts_near_zero_with_the_given_scale():
     w = linears[0].weight.detach()
     torch.testing.assert_close(w.T @ w, 2.0 * torch.eye(w.shape[1]), atol=1e-4, rtol=1e-4)  # orthogonal, gain sqrt 2
     env.close()
+
+
+def test_final_observation_info_passes_only_what_training_reads(monkeypatch):
+    """The trainer's envs hand torchrl only ``final_obs`` and its mask (torchrl's info reader
+    converts every entry at every step); what torchrl builds from them is unchanged: the same
+    observations, true final observations at the episodes' ends, rewards and flags."""
+    n, horizon = 6, 7
+    env = trl.FinalObservationInfo(_vec(n, horizon))
+    _, info = env.reset(seed=3)
+    assert set(info) <= set(trl.FinalObservationInfo.KEYS)
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+    for _ in range(horizon):
+        *_, info = env.step(zero)
+    assert set(info) == set(trl.FinalObservationInfo.KEYS)  # the step where every episode ended
+    env.close()
+
+    def rollout():
+        torch.manual_seed(0)
+        e = trl.make_env(n, {"max_episode_steps": horizon}, 0.01, seed=2, normalize_obs=True)
+        td = e.rollout(3 * horizon, break_when_any_done=False)
+        e.close()
+        return td
+
+    filtered = rollout()
+    monkeypatch.setattr(trl, "FinalObservationInfo", lambda e: e)  # the full info, as before
+    full = rollout()
+    assert ("next", "depth") in full.keys(True) and ("next", "depth") not in filtered.keys(True)
+    for key in [("observation",), ("next", "observation"), ("next", "reward"), ("next", "done"),
+                ("next", "truncated"), ("action",)]:
+        torch.testing.assert_close(filtered[key], full[key], rtol=0, atol=0)
+    assert bool(filtered["next", "truncated"].any())  # episodes did end inside the rollout

@@ -5,7 +5,11 @@
 
 The environment is ``GymWrapper(gym.make_vec("VBSHover-v0", num_envs=N,
 autoreset_mode="SameStep", ...))`` (the Rust core steps the batch), with a ``RewardScaling``
-and a ``StepCounter`` transform. Config keys beside the PPO hyperparameters:
+and a ``StepCounter`` transform. The training envs hand torchrl only the true final observations
+of the info (:class:`FinalObservationInfo`): training reads nothing else of it, and converting
+the other entries at every step cost a sixth of a run's wall time.
+
+Config keys beside the PPO hyperparameters:
 
 - ``env_kwargs``: keywords of ``gym.make_vec`` for the training environments;
 - ``reward_scale``: the ``RewardScaling`` factor;
@@ -97,6 +101,32 @@ class StaggeredStart(gym.vector.VectorWrapper):
         )
 
 
+class FinalObservationInfo(gym.vector.VectorWrapper):
+    """Pass on only the info entries that torchrl's ``GymWrapper`` needs to train:
+    ``final_obs`` and its mask (the true last observation of an episode that the same-step
+    autoreset replaced). Training reads no other info entry, and torchrl's info reader
+    converts every entry it is given to tensors at every step: with the env's 13 entries, their
+    masks and ``final_info`` it was the largest single cost of the collection (issue 15's
+    profile). The evaluation runs on its own environments, with the full info."""
+
+    KEYS = ("final_obs", "_final_obs")
+
+    @property
+    def autoreset_mode(self):  # torchrl's GymWrapper reads it off the env it is given
+        return self.env.autoreset_mode
+
+    def _keep(self, info):
+        return {k: info[k] for k in self.KEYS if k in info}
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        return obs, self._keep(info)
+
+    def step(self, actions):
+        obs, reward, terminated, truncated, info = self.env.step(actions)
+        return obs, reward, terminated, truncated, self._keep(info)
+
+
 def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, normalize_obs: bool = False,
              stagger: bool = False):
     kw = dict(env_kwargs)
@@ -105,6 +135,7 @@ def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, n
     vec = gym.make_vec("VBSHover-v0", num_envs=n_envs, autoreset_mode="SameStep", **kw)
     if stagger:
         vec = StaggeredStart(vec, vec.max_episode_steps, seed=seed)
+    vec = FinalObservationInfo(vec)
     env = TransformedEnv(GymWrapper(vec), RewardScaling(loc=0.0, scale=reward_scale))
     if normalize_obs:
         env.append_transform(VecNormV2(in_keys=["observation"], reduce_batch_dims=True))

@@ -7,7 +7,7 @@
 # trainer did not learn through the cubic map in 7 M frames (docs/agents.md, "Per seed").
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 7e6   # 33 minutes with its evaluations, two runs at a time on the 2-core machine
+  n_timesteps: !!float 7e6   # 27 minutes with its evaluations, two runs at a time on the 2-core machine
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5
