@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 
@@ -42,6 +43,39 @@ def test_spaces_and_registration():
     for cls in (VBSHoverEnv, VBSBuoyEnv, VBSHoverVectorEnv, VBSBuoyVectorEnv):
         assert cls.metadata["render_modes"] == ["rgb_array", "human"]
         assert cls.metadata["render_fps"] > 0
+
+
+def test_start_depth_starts_episodes_at_rest_at_a_drawn_depth():
+    env = VBSHoverEnv(start_depth=(20.0, 40.0), obs_mode="state", sensor_noise=False)
+    assert env.params["episode"]["start_depth_range"] == [20.0, 40.0]
+    starts = set()
+    for s in range(5):
+        obs, info = env.reset(seed=s)
+        assert 20.0 <= info["depth"] <= 40.0
+        assert info["heave_velocity"] == 0.0 and info["pitch"] == 0.0
+        assert obs[1] == np.float32(info["depth"] / 100.0)
+        starts.add(info["depth"])
+    assert len(starts) == 5
+    # a number is a fixed start; the vector env and the SB3 adapter take the same keyword
+    v = VBSHoverVectorEnv(3, start_depth=25.0)
+    _, info = v.reset(seed=0)
+    assert (info["depth"] == 25.0).all()
+    from vbs_gym.sb3 import VBSVecEnv
+
+    obs = VBSVecEnv(2, start_depth=12.5, obs_mode="state").reset()
+    assert (obs[:, 1] == np.float32(12.5 / 100.0)).all()
+    # the default is the surface
+    _, info = VBSHoverEnv().reset(seed=0)
+    assert info["depth"] == 0.0
+
+
+@pytest.mark.parametrize(
+    "bad, field",
+    [((40.0, 20.0), "low <= high"), (100.0, "[0, 100)"), (-1.0, "[0, 100]"), (float("nan"), "finite"), ((1, 2, 3), "length 3")],
+)
+def test_start_depth_out_of_range_is_refused(bad, field):
+    with pytest.raises(vbs_gym.ParameterError, match=re.escape(field)):
+        VBSHoverEnv(start_depth=bad)
 
 
 def test_buoy_defaults_are_the_tank_test_and_sea_mode():

@@ -278,6 +278,11 @@ pub struct Episode {
     pub target_depth: f64,
     /// Optional [low, high] target range (m), drawn per episode.
     pub target_depth_range: Option<[f64; 2]>,
+    /// Optional [low, high] range (m) of the depth an episode starts at, drawn per episode
+    /// (`None`: at the surface). Exploring starts for learning: an agent sees the hover from
+    /// its first episodes instead of only after it has learned to dive.
+    #[serde(default)]
+    pub start_depth_range: Option<[f64; 2]>,
     /// Truncation time (s).
     pub max_time: f64,
     /// Seabed or crush depth (m): the episode terminates there.
@@ -512,6 +517,7 @@ impl Params {
             episode: Episode {
                 target_depth: 60.0,
                 target_depth_range: None,
+                start_depth_range: None,
                 max_time: 1200.0,
                 crush_depth: 100.0,
                 // AUVs of this class keep within a few tens of degrees in hover; a policy that
@@ -803,6 +809,11 @@ impl Params {
         v.within("episode.target_depth", e.target_depth, 0.0, e.crush_depth)?;
         if let Some(range) = e.target_depth_range {
             v.range("episode.target_depth_range", range, 0.0, e.crush_depth)?;
+        }
+        if let Some(range) = e.start_depth_range {
+            // A start at the crush depth would end the episode before its first step.
+            v.range("episode.start_depth_range", range, 0.0, e.crush_depth)?;
+            v.within_open_high("episode.start_depth_range[1]", range[1], 0.0, e.crush_depth)?;
         }
         v.positive("episode.max_time", e.max_time)?;
         // Above pi it never binds (a tumbling vehicle's pitch is not wrapped): "no limit".

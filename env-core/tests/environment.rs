@@ -280,6 +280,42 @@ fn episodes_start_at_the_surface_at_rest_neutral() {
     }
 }
 
+/// Exploring starts: with `episode.start_depth_range` each episode starts at rest at a depth
+/// drawn in the range, a new one at each reset, and the seed's other draws keep their meaning
+/// (the start is drawn after them).
+#[test]
+fn episodes_start_at_a_drawn_depth_when_a_start_range_is_given() {
+    let mut surface = Params::auv();
+    surface.randomization.enabled = true;
+    surface.episode.target_depth_range = Some([10.0, 60.0]);
+    surface.observation.mode = ObservationMode::State;
+    let mut deep = surface.clone();
+    deep.episode.start_depth_range = Some([20.0, 40.0]);
+    let n = 64;
+    let mut env = BatchEnv::new(deep, n, 3).unwrap();
+    let reference = BatchEnv::new(surface, n, 3).unwrap();
+    let starts: Vec<f64> = (0..n).map(|i| env.state(i).unwrap()[Z]).collect();
+    for i in 0..n {
+        let s = env.state(i).unwrap();
+        assert!((20.0..=40.0).contains(&s[Z]), "start {} m", s[Z]);
+        assert_eq!([s[0], s[1], s[2], s[4], s[5]], [0.0; 5], "not at rest and neutral");
+        assert_eq!(env.time(i).unwrap(), 0.0);
+        assert_eq!(env.target_depth(i).unwrap(), reference.target_depth(i).unwrap());
+    }
+    let spread =
+        starts.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - starts.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread > 15.0, "starts barely vary: {spread}");
+    // The first observation shows the start (state mode: the true depth on its 100 m scale).
+    let mut obs = vec![0.0; n * env.obs_dim()];
+    env.reset(&vec![true; n], &vec![None; n], &mut obs).unwrap();
+    let again: Vec<f64> = (0..n).map(|i| env.state(i).unwrap()[Z]).collect();
+    assert_ne!(starts, again, "a reset draws a new start");
+    for i in 0..n {
+        let depth_entry = obs[i * env.obs_dim() + 1];
+        assert_eq!(depth_entry, (again[i] / 100.0) as f32);
+    }
+}
+
 /// A goal-conditioned reset sets the target of the masked environments only, and changes
 /// nothing else about the episode: the physics, the sensor errors and the random stream are
 /// those of a plain reset with the same seed.

@@ -109,6 +109,16 @@ fn each_kind_of_invalid_value_names_field_value_and_rule() {
             "low <= high",
         ),
         (
+            r#"{"episode": {"start_depth_range": [40, 20]}}"#,
+            "episode.start_depth_range",
+            "low <= high",
+        ),
+        (
+            r#"{"episode": {"start_depth_range": [20, 100]}}"#,
+            "episode.start_depth_range[1]",
+            "[0, 100)",
+        ),
+        (
             r#"{"water": {"current": {"period": [900, 300]}}}"#,
             "water.current.period",
             "low <= high",

@@ -161,6 +161,7 @@ def resolve(
     *,
     params: Any = None,
     target_depth: Any = None,
+    start_depth: Any = None,
     sensor_noise: Any = None,
     obs_mode: Any = None,
     action_mode: Any = None,
@@ -202,6 +203,21 @@ def resolve(
         else:
             episode["target_depth"] = _finite_number("target_depth", target_depth)
             episode["target_depth_range"] = None
+
+    if start_depth is not None:
+        # A number starts every episode there; a range draws the start per episode. The core
+        # checks the range (within [0, crush depth), low <= high) and names the field.
+        if isinstance(start_depth, (tuple, list)):
+            if len(start_depth) != 2:
+                raise ParameterError(
+                    f"start_depth must be a depth in m or a (low, high) range, got a sequence of "
+                    f"length {len(start_depth)}"
+                )
+            low = _finite_number("start_depth[0]", start_depth[0])
+            high = _finite_number("start_depth[1]", start_depth[1])
+        else:
+            low = high = _finite_number("start_depth", start_depth)
+        over.setdefault("episode", {})["start_depth_range"] = [low, high]
 
     if sensor_noise is not None:
         if not isinstance(sensor_noise, bool):

@@ -20,6 +20,11 @@ _COMMON_ARGS = """\
       naming the field.
     * ``target_depth``: a depth in m, or a ``(low, high)`` range drawn uniformly per episode.
       Default: the parameter tree's (``episode.target_depth``).
+    * ``start_depth``: where episodes start, at rest and neutrally ballasted: ``None`` (the
+      surface, the default), a depth in m, or a ``(low, high)`` range drawn uniformly per
+      episode (``episode.start_depth_range``; in [0, crush depth)). Exploring starts for
+      training: the agent meets the hover from its first episodes. The evaluation suite starts
+      at the surface.
     * ``sensor_noise``: ``True``/``False`` switches the sensor model (noise, per-episode bias,
       quantisation) on or off. Default: on.
     * ``obs_mode``: ``"sensors"`` (what the vehicle measures, the default) or ``"state"``
@@ -388,7 +393,8 @@ class VBSHoverEnv(_VBSEnv):
       episode length follows ``episode.max_time`` through ``gym.make`` (registered without a
       ``TimeLimit``). Learnable as shipped: the termination cost, the 30 deg pitch limit, the
       observation's learning entries 9-13 (14 entries, against 9), ``action_mode`` and
-      ``setpoint_exponent``; returns of episodes that survive are unchanged.
+      ``setpoint_exponent``; returns of episodes that survive are unchanged. ``start_depth``
+      (exploring starts, off by default).
     """
 
     _vehicle = "auv"
@@ -399,6 +405,7 @@ class VBSHoverEnv(_VBSEnv):
         *,
         params: dict | str | None = None,
         target_depth: float | tuple[float, float] | None = None,
+        start_depth: float | tuple[float, float] | None = None,
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
         action_mode: str | None = None,
@@ -413,6 +420,7 @@ class VBSHoverEnv(_VBSEnv):
             dict(
                 params=params,
                 target_depth=target_depth,
+                start_depth=start_depth,
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
                 action_mode=action_mode,
@@ -496,8 +504,8 @@ class VBSBuoyEnv(_VBSEnv):
       1.5e-3 m of error under full-flow bang-bang in the tank), goal-conditioned resets
       (``options={"target_depth": ...}``), unknown reset options refused, the episode length
       follows ``episode.max_time`` through ``gym.make``; the termination cost, the learning
-      entries of the observation (9 entries, against 5), ``action_mode`` and
-      ``setpoint_exponent``.
+      entries of the observation (9 entries, against 5), ``action_mode``,
+      ``setpoint_exponent`` and ``start_depth`` (exploring starts, off by default).
 """
 
     _vehicle = "buoy"
@@ -508,6 +516,7 @@ class VBSBuoyEnv(_VBSEnv):
         *,
         params: dict | str | None = None,
         target_depth: float | tuple[float, float] | None = None,
+        start_depth: float | tuple[float, float] | None = None,
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
         action_mode: str | None = None,
@@ -523,6 +532,7 @@ class VBSBuoyEnv(_VBSEnv):
             dict(
                 params=params,
                 target_depth=target_depth,
+                start_depth=start_depth,
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
                 action_mode=action_mode,

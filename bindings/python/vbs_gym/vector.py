@@ -438,6 +438,7 @@ class VBSHoverVectorEnv(_VBSVectorEnv):
         *,
         params: dict | str | None = None,
         target_depth: float | tuple[float, float] | None = None,
+        start_depth: float | tuple[float, float] | None = None,
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
         action_mode: str | None = None,
@@ -459,6 +460,7 @@ class VBSHoverVectorEnv(_VBSVectorEnv):
             dict(
                 params=params,
                 target_depth=target_depth,
+                start_depth=start_depth,
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
                 action_mode=action_mode,
@@ -494,6 +496,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
         *,
         params: dict | str | None = None,
         target_depth: float | tuple[float, float] | None = None,
+        start_depth: float | tuple[float, float] | None = None,
         sensor_noise: bool | None = None,
         obs_mode: str | None = None,
         action_mode: str | None = None,
@@ -516,6 +519,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
             dict(
                 params=params,
                 target_depth=target_depth,
+                start_depth=start_depth,
                 sensor_noise=sensor_noise,
                 obs_mode=obs_mode,
                 action_mode=action_mode,

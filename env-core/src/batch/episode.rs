@@ -133,11 +133,16 @@ impl EpisodeDraws {
     }
 }
 
-/// A fresh lane: at the surface, at rest, neutrally ballasted, pumps off with the valves set
-/// for neither direction, and the episode's draws.
+/// A fresh lane: at rest, level, neutrally ballasted, pumps off with the valves set for
+/// neither direction, and the episode's draws; at the surface, or at a depth drawn from
+/// `episode.start_depth_range` after every other draw (so that the option leaves the meaning of
+/// the other draws of a seed as it was).
 pub(crate) fn fresh_lane(p: &Params, rng: &mut Stream) -> Lane {
     let mut lane = Lane::default();
     EpisodeDraws::draw(p, rng).store(&mut lane);
+    if let Some(range) = p.episode.start_depth_range {
+        lane.depth = rng::uniform_in(rng, range);
+    }
     lane
 }
 
@@ -157,7 +162,11 @@ pub(crate) fn start_episode(
         lane.target_depth = z;
     }
     let draws = EpisodeDraws::of(&lane);
-    let readings = sensors::read(rng, &p.sensors, draws.noise_scale, &draws.biases, &Truth::default());
+    let truth = Truth {
+        depth: lane.depth,
+        ..Truth::default()
+    };
+    let readings = sensors::read(rng, &p.sensors, draws.noise_scale, &draws.biases, &truth);
     note_readings(p, &mut lane, &readings, false);
     write_obs(p, scales, &lane, &readings, row);
     lane
