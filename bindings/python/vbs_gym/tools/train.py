@@ -56,7 +56,8 @@ def staggered_start(obs, num_envs: int, horizon: int, rng: np.random.Generator, 
     with zero commands (``step_zero()``, returning the observations), resetting environment ``i``
     (``reset_masked(mask)``, returning the observations of the whole batch) so that it ends
     ``k_i`` steps into a fresh episode. Returns the batch's observations after the last step.
-    The vehicles rest at the surface meanwhile, so this only shortens the first episode of each;
+    The vehicles rest where their episodes started meanwhile (neutral, at rest: at the surface,
+    or at an exploring start's depth), so this only shortens the first episode of each;
     one collection then holds dives and hovering alike. The SB3 trainer's ``StaggeredReset``
     and the torchrl trainer's ``StaggeredStart`` are this on their two APIs."""
     k = rng.integers(0, horizon, size=num_envs)

@@ -67,21 +67,26 @@ from .train import default_config, load_config, policy_env_kwargs, staggered_sta
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 
 
-class StaggeredStart(gym.vector.VectorWrapper):
+class _TrainingWrapper(gym.vector.VectorWrapper):
+    """A vector wrapper that keeps the wrapped env's ``autoreset_mode`` visible."""
+
+    @property
+    def autoreset_mode(self):  # torchrl's GymWrapper reads it off the env it is given
+        return self.env.autoreset_mode
+
+
+class StaggeredStart(_TrainingWrapper):
     """On a full reset, step the batch with zero commands and reset environment ``i`` so that
     it ends ``k_i`` steps into a fresh episode, ``k_i`` uniform over the horizon (its own
-    generator, seeded). The vehicles rest at the surface meanwhile, so this only shortens the
-    first episode of each, and one collection holds dives and hovering alike. Partial resets
+    generator, seeded). The vehicles rest where their episodes started meanwhile (see
+    :func:`vbs_gym.tools.train.staggered_start`), so this only shortens the first episode of
+    each, and one collection holds dives and hovering alike. Partial resets
     (``options["reset_mask"]``) pass through."""
 
     def __init__(self, env: gym.vector.VectorEnv, horizon: int, seed: int | None = None):
         super().__init__(env)
         self.horizon = int(horizon)
         self.rng = np.random.default_rng(seed)
-
-    @property
-    def autoreset_mode(self):  # torchrl's GymWrapper reads it off the env it is given
-        return self.env.autoreset_mode
 
     def reset(self, *, seed=None, options=None):
         obs, info = self.env.reset(seed=seed, options=options)
@@ -101,7 +106,7 @@ class StaggeredStart(gym.vector.VectorWrapper):
         )
 
 
-class FinalObservationInfo(gym.vector.VectorWrapper):
+class FinalObservationInfo(_TrainingWrapper):
     """Pass on only the info entries that torchrl's ``GymWrapper`` needs to train:
     ``final_obs`` and its mask (the true last observation of an episode that the same-step
     autoreset replaced). Training reads no other info entry, and torchrl's info reader
@@ -110,10 +115,6 @@ class FinalObservationInfo(gym.vector.VectorWrapper):
     profile). The evaluation runs on its own environments, with the full info."""
 
     KEYS = ("final_obs", "_final_obs")
-
-    @property
-    def autoreset_mode(self):  # torchrl's GymWrapper reads it off the env it is given
-        return self.env.autoreset_mode
 
     def _keep(self, info):
         return {k: info[k] for k in self.KEYS if k in info}
