@@ -126,6 +126,17 @@ def _finite_number(name: str, x: Any) -> float:
     return v
 
 
+def _depth_or_range(name: str, x: Any) -> float | list[float]:
+    """A depth keyword's value: a finite number (m), or a ``(low, high)`` range as a list."""
+    if isinstance(x, (tuple, list)):
+        if len(x) != 2:
+            raise ParameterError(
+                f"{name} must be a depth in m or a (low, high) range, got a sequence of length {len(x)}"
+            )
+        return [_finite_number(f"{name}[0]", x[0]), _finite_number(f"{name}[1]", x[1])]
+    return _finite_number(name, x)
+
+
 @dataclass
 class EnvConfig:
     """The resolved configuration of an environment (single or vector)."""
@@ -191,33 +202,18 @@ def resolve(
 
     if target_depth is not None:
         episode = over.setdefault("episode", {})
-        if isinstance(target_depth, (tuple, list)):
-            if len(target_depth) != 2:
-                raise ParameterError(
-                    f"target_depth must be a depth in m or a (low, high) range, got a sequence of "
-                    f"length {len(target_depth)}"
-                )
-            low = _finite_number("target_depth[0]", target_depth[0])
-            high = _finite_number("target_depth[1]", target_depth[1])
-            episode["target_depth_range"] = [low, high]
+        depth = _depth_or_range("target_depth", target_depth)
+        if isinstance(depth, list):
+            episode["target_depth_range"] = depth
         else:
-            episode["target_depth"] = _finite_number("target_depth", target_depth)
+            episode["target_depth"] = depth
             episode["target_depth_range"] = None
 
     if start_depth is not None:
         # A number starts every episode there; a range draws the start per episode. The core
         # checks the range (within [0, crush depth), low <= high) and names the field.
-        if isinstance(start_depth, (tuple, list)):
-            if len(start_depth) != 2:
-                raise ParameterError(
-                    f"start_depth must be a depth in m or a (low, high) range, got a sequence of "
-                    f"length {len(start_depth)}"
-                )
-            low = _finite_number("start_depth[0]", start_depth[0])
-            high = _finite_number("start_depth[1]", start_depth[1])
-        else:
-            low = high = _finite_number("start_depth", start_depth)
-        over.setdefault("episode", {})["start_depth_range"] = [low, high]
+        depth = _depth_or_range("start_depth", start_depth)
+        over.setdefault("episode", {})["start_depth_range"] = depth if isinstance(depth, list) else [depth, depth]
 
     if sensor_noise is not None:
         if not isinstance(sensor_noise, bool):
