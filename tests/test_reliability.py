@@ -6,7 +6,6 @@ threads is refused with ConcurrentUseError), and a smoke run of ``vbs-gym soak``
 from __future__ import annotations
 
 import copy
-import inspect
 import json
 import math
 import threading
@@ -25,11 +24,13 @@ from vbs_gym import (
     ConcurrentUseError,
     NonFinitePhysicsError,
     OptionError,
+    UnknownArgumentError,
     VBSBuoyEnv,
     VBSBuoyVectorEnv,
     VBSGymError,
     VBSHoverEnv,
     VBSHoverVectorEnv,
+    _config,
     _core,
 )
 
@@ -128,12 +129,20 @@ def test_on_non_finite_is_validated_and_the_keywords_match():
             VBSHoverEnv(on_non_finite=bad)
         with pytest.raises(OptionError, match="on_non_finite"):
             VBSHoverVectorEnv(2, on_non_finite=bad)
-    vector_only = {"num_envs", "autoreset_mode", "threads", "copy", "unknown"}
+    # The single and the vector env take the same keywords (one TypedDict each, the vector's
+    # built from the single's): the vector adds exactly its own three.
+    vector_only = {"autoreset_mode", "threads", "copy"}
     for single, vector in ((VBSHoverEnv, VBSHoverVectorEnv), (VBSBuoyEnv, VBSBuoyVectorEnv)):
-        a = {k: v.default for k, v in inspect.signature(single).parameters.items() if k != "unknown"}
-        b = {k: v.default for k, v in inspect.signature(vector).parameters.items() if k not in vector_only}
-        assert a == b
         assert set(single._KWARGS) == set(vector._KWARGS) - vector_only
+        assert vector_only <= set(vector._KWARGS)
+    assert set(VBSBuoyEnv._KWARGS) - set(VBSHoverEnv._KWARGS) == {"sea"}
+    # Every keyword the envs accept is one resolve() knows (none is dropped on the way).
+    for name in VBSBuoyEnv._KWARGS:
+        with pytest.raises(Exception) as err:
+            _config.resolve("test", "buoy", **{name: object()})
+        assert not isinstance(err.value, UnknownArgumentError), name
+    with pytest.raises(UnknownArgumentError, match="Did you mean 'sea'"):
+        _config.resolve("test", "buoy", sae=True)
 
 
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP, AutoresetMode.DISABLED])

@@ -9,14 +9,16 @@ from __future__ import annotations
 
 import copy
 import difflib
-import inspect
 import json
 import math
 import numbers
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypedDict
+
+if TYPE_CHECKING:  # Unpack is in typing from Python 3.11; the annotations are not evaluated
+    from typing_extensions import Unpack
 
 from . import _core
 from ._core import OptionError, ParameterError, UnknownArgumentError
@@ -65,15 +67,6 @@ def merge_params(a: Mapping, b: Mapping) -> dict:
         else:
             out[k] = v
     return out
-
-
-def argument_names(init: Any) -> list[str]:
-    """The named arguments of an env's ``__init__``: what it accepts besides ``**unknown``."""
-    return [
-        name
-        for name, p in inspect.signature(init).parameters.items()
-        if name != "self" and p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)
-    ]
 
 
 def check_unknown(callable_name: str, unknown: Mapping[str, Any], allowed: list[str]) -> None:
@@ -166,24 +159,60 @@ class EnvConfig:
         return 2 if self.vehicle == "auv" else 1
 
 
-def resolve(
-    env_name: str,
-    vehicle: str,
-    *,
-    params: Any = None,
-    target_depth: Any = None,
-    start_depth: Any = None,
-    sensor_noise: Any = None,
-    obs_mode: Any = None,
-    action_mode: Any = None,
-    setpoint_exponent: Any = None,
-    reward_weights: Any = None,
-    render_mode: Any = None,
-    max_episode_steps: Any = None,
-    on_non_finite: Any = None,
-    sea: Any = False,
-) -> EnvConfig:
-    """Resolve the keyword arguments (see the env docstrings) into an :class:`EnvConfig`."""
+class EnvOptions(TypedDict, total=False):
+    """The keyword arguments of VBSHover (single and vector): the one list of them.
+
+    What each means is in the env docstrings (their "Arguments" section); every one defaults to
+    the parameter file's value when left out.
+    """
+
+    params: dict | str | None
+    target_depth: float | tuple[float, float] | None
+    start_depth: float | tuple[float, float] | None
+    sensor_noise: bool | None
+    obs_mode: str | None
+    action_mode: str | None
+    setpoint_exponent: int | None
+    reward_weights: dict[str, float] | None
+    render_mode: str | None
+    max_episode_steps: int | None
+    on_non_finite: str  # "terminate" (default) or "raise"
+
+
+class BuoyOptions(EnvOptions, total=False):
+    """VBSBuoy's keyword arguments: VBSHover's and ``sea``."""
+
+    sea: bool  # False: the tank test (default); True: at sea
+
+
+def option_names(options: Any) -> list[str]:
+    """The keys of an options TypedDict, inherited ones included, in declaration order."""
+    return list(options.__annotations__)
+
+
+def check_options_known(where: str, options: Mapping[str, Any], allowed: list[str]) -> None:
+    """UnknownArgumentError for the first keyword of ``options`` not in ``allowed``."""
+    check_unknown(where, {k: v for k, v in options.items() if k not in allowed}, allowed)
+
+
+def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvConfig:
+    """Resolve the keyword arguments (see the env docstrings) into an :class:`EnvConfig`.
+
+    The callers check the keywords' names against their own list first (a name resolve does
+    not know is refused here too, so a typo never passes silently)."""
+    check_options_known(env_name, options, option_names(BuoyOptions))
+    params = options.get("params")
+    target_depth = options.get("target_depth")
+    start_depth = options.get("start_depth")
+    sensor_noise = options.get("sensor_noise")
+    obs_mode = options.get("obs_mode")
+    action_mode = options.get("action_mode")
+    setpoint_exponent = options.get("setpoint_exponent")
+    reward_weights = options.get("reward_weights")
+    render_mode = options.get("render_mode")
+    max_episode_steps = options.get("max_episode_steps")
+    on_non_finite = options.get("on_non_finite")
+    sea = options.get("sea", False)
     if vehicle == "buoy":
         if not isinstance(sea, bool):
             raise ParameterError(f"sea must be True or False, got {sea!r}")

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import difflib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
 
 from . import _common, _config, _core
 from ._core import DTypeError, NonFinitePhysicsError, OptionError, ResetNeeded, ShapeError
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 _COMMON_ARGS = """\
     All keyword-only, the same for the single and the vector environment:
@@ -140,17 +143,15 @@ def as_float_action(action: Any) -> Any:
 class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata = {"render_modes": list(_config.RENDER_MODES), "render_fps": _common.RENDER_FPS}
 
-    def __init_subclass__(cls, **kwargs: Any) -> None:
-        super().__init_subclass__(**kwargs)
-        # The keywords an env accepts are those its constructor names.
-        cls._KWARGS = _config.argument_names(cls.__init__)
-
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
 
-    def _setup(self, kwargs: dict[str, Any], unknown: dict[str, Any], allowed: list[str]) -> None:
-        _config.check_unknown(f"{type(self).__name__}.__init__", unknown, allowed)
-        self.config = _config.resolve(self._env_name, self._vehicle, **kwargs)
+    #: The keywords the constructor takes (``_config.EnvOptions`` or ``BuoyOptions``).
+    _KWARGS: list[str] = _config.option_names(_config.EnvOptions)
+
+    def _setup(self, options: dict[str, Any]) -> None:
+        _config.check_options_known(f"{type(self).__name__}.__init__", options, self._KWARGS)
+        self.config = _config.resolve(self._env_name, self._vehicle, **options)
         self.render_mode = self.config.render_mode
         self.observation_space, self.action_space = _common.spaces_for(self.config)
         self._core = _core.BatchEnv(self.config.params_json, base=self.config.base, num_envs=1, seed=0)
@@ -400,39 +401,8 @@ class VBSHoverEnv(_VBSEnv):
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
 
-    def __init__(
-        self,
-        *,
-        params: dict | str | None = None,
-        target_depth: float | tuple[float, float] | None = None,
-        start_depth: float | tuple[float, float] | None = None,
-        sensor_noise: bool | None = None,
-        obs_mode: str | None = None,
-        action_mode: str | None = None,
-        setpoint_exponent: int | None = None,
-        reward_weights: dict[str, float] | None = None,
-        render_mode: str | None = None,
-        max_episode_steps: int | None = None,
-        on_non_finite: str = "terminate",
-        **unknown: Any,
-    ):
-        self._setup(
-            dict(
-                params=params,
-                target_depth=target_depth,
-                start_depth=start_depth,
-                sensor_noise=sensor_noise,
-                obs_mode=obs_mode,
-                action_mode=action_mode,
-                setpoint_exponent=setpoint_exponent,
-                reward_weights=reward_weights,
-                render_mode=render_mode,
-                max_episode_steps=max_episode_steps,
-                on_non_finite=on_non_finite,
-            ),
-            unknown,
-            self._KWARGS,
-        )
+    def __init__(self, **options: Unpack[_config.EnvOptions]) -> None:
+        self._setup(options)
 
 
 class VBSBuoyEnv(_VBSEnv):
@@ -510,42 +480,10 @@ class VBSBuoyEnv(_VBSEnv):
 
     _vehicle = "buoy"
     _env_name = "VBSBuoy-v0"
+    _KWARGS = _config.option_names(_config.BuoyOptions)
 
-    def __init__(
-        self,
-        *,
-        params: dict | str | None = None,
-        target_depth: float | tuple[float, float] | None = None,
-        start_depth: float | tuple[float, float] | None = None,
-        sensor_noise: bool | None = None,
-        obs_mode: str | None = None,
-        action_mode: str | None = None,
-        setpoint_exponent: int | None = None,
-        reward_weights: dict[str, float] | None = None,
-        render_mode: str | None = None,
-        max_episode_steps: int | None = None,
-        on_non_finite: str = "terminate",
-        sea: bool = False,
-        **unknown: Any,
-    ):
-        self._setup(
-            dict(
-                params=params,
-                target_depth=target_depth,
-                start_depth=start_depth,
-                sensor_noise=sensor_noise,
-                obs_mode=obs_mode,
-                action_mode=action_mode,
-                setpoint_exponent=setpoint_exponent,
-                reward_weights=reward_weights,
-                render_mode=render_mode,
-                max_episode_steps=max_episode_steps,
-                on_non_finite=on_non_finite,
-                sea=sea,
-            ),
-            unknown,
-            self._KWARGS,
-        )
+    def __init__(self, **options: Unpack[_config.BuoyOptions]) -> None:
+        self._setup(options)
 
 
 VBSHoverEnv.__doc__ = VBSHoverEnv.__doc__.replace("{args}", _COMMON_ARGS + "\n" + _ERRORS)

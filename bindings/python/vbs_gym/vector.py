@@ -8,7 +8,7 @@ the same seeds and actions, bit for bit.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import gymnasium as gym
 import numpy as np
@@ -18,6 +18,25 @@ from gymnasium.vector.utils import batch_space
 from . import _common, _config, _core
 from ._core import NonFinitePhysicsError, OptionError, ResetNeeded
 from .envs import _COMMON_ARGS, _ERRORS, _check_seed, as_float_action, check_options, check_target
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+
+class VectorOptions(TypedDict, total=False):
+    """The vector environments' own keyword arguments (besides ``num_envs``)."""
+
+    autoreset_mode: str | AutoresetMode  # default AutoresetMode.NEXT_STEP
+    threads: int  # default 1
+    copy: bool  # default True: fresh arrays from every step
+
+
+class HoverVectorOptions(_config.EnvOptions, VectorOptions, total=False):
+    """VBSHoverVectorEnv's keyword arguments: VBSHover's and the vector ones."""
+
+
+class BuoyVectorOptions(_config.BuoyOptions, VectorOptions, total=False):
+    """VBSBuoyVectorEnv's keyword arguments: VBSBuoy's and the vector ones."""
 
 _VECTOR_ARGS = """\
     The vector environment adds:
@@ -85,30 +104,23 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         "autoreset_mode": AutoresetMode.NEXT_STEP,
     }
 
-    def __init_subclass__(cls, **kwargs: Any) -> None:
-        super().__init_subclass__(**kwargs)
-        # The keywords an env accepts are those its constructor names.
-        cls._KWARGS = _config.argument_names(cls.__init__)
-
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
 
-    def _setup(
-        self,
-        num_envs: int,
-        autoreset_mode: Any,
-        threads: int,
-        copy: Any,
-        kwargs: dict[str, Any],
-        unknown: dict[str, Any],
-        allowed: list[str],
-    ) -> None:
-        _config.check_unknown(f"{type(self).__name__}.__init__", unknown, allowed)
+    #: The keywords the constructor takes besides ``num_envs``.
+    _KWARGS: list[str] = _config.option_names(HoverVectorOptions)
+
+    def _setup(self, num_envs: int, options: dict[str, Any]) -> None:
+        _config.check_options_known(f"{type(self).__name__}.__init__", options, self._KWARGS)
+        options = dict(options)
+        autoreset_mode = options.pop("autoreset_mode", AutoresetMode.NEXT_STEP)
+        threads = options.pop("threads", 1)
+        copy = options.pop("copy", True)
         if not isinstance(copy, (bool, np.bool_)):
             raise OptionError(f"copy must be True or False, got {copy!r}")
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise OptionError(f"num_envs must be a positive int, got {num_envs!r}")
-        self.config = _config.resolve(self._env_name, self._vehicle, **kwargs)
+        self.config = _config.resolve(self._env_name, self._vehicle, **options)
         self.num_envs = int(num_envs)
         self.autoreset_mode = _autoreset_mode(autoreset_mode)
         self.metadata = dict(type(self).metadata)
@@ -432,47 +444,8 @@ class VBSHoverVectorEnv(_VBSVectorEnv):
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
 
-    def __init__(
-        self,
-        num_envs: int = 1,
-        *,
-        params: dict | str | None = None,
-        target_depth: float | tuple[float, float] | None = None,
-        start_depth: float | tuple[float, float] | None = None,
-        sensor_noise: bool | None = None,
-        obs_mode: str | None = None,
-        action_mode: str | None = None,
-        setpoint_exponent: int | None = None,
-        reward_weights: dict[str, float] | None = None,
-        render_mode: str | None = None,
-        max_episode_steps: int | None = None,
-        on_non_finite: str = "terminate",
-        autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
-        threads: int = 1,
-        copy: bool = True,
-        **unknown: Any,
-    ):
-        self._setup(
-            num_envs,
-            autoreset_mode,
-            threads,
-            copy,
-            dict(
-                params=params,
-                target_depth=target_depth,
-                start_depth=start_depth,
-                sensor_noise=sensor_noise,
-                obs_mode=obs_mode,
-                action_mode=action_mode,
-                setpoint_exponent=setpoint_exponent,
-                reward_weights=reward_weights,
-                render_mode=render_mode,
-                max_episode_steps=max_episode_steps,
-                on_non_finite=on_non_finite,
-            ),
-            unknown,
-            self._KWARGS,
-        )
+    def __init__(self, num_envs: int = 1, **options: Unpack[HoverVectorOptions]) -> None:
+        self._setup(num_envs, options)
 
 
 class VBSBuoyVectorEnv(_VBSVectorEnv):
@@ -489,47 +462,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
     )
     _vehicle = "buoy"
     _env_name = "VBSBuoy-v0"
+    _KWARGS = _config.option_names(BuoyVectorOptions)
 
-    def __init__(
-        self,
-        num_envs: int = 1,
-        *,
-        params: dict | str | None = None,
-        target_depth: float | tuple[float, float] | None = None,
-        start_depth: float | tuple[float, float] | None = None,
-        sensor_noise: bool | None = None,
-        obs_mode: str | None = None,
-        action_mode: str | None = None,
-        setpoint_exponent: int | None = None,
-        reward_weights: dict[str, float] | None = None,
-        render_mode: str | None = None,
-        max_episode_steps: int | None = None,
-        on_non_finite: str = "terminate",
-        autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
-        threads: int = 1,
-        copy: bool = True,
-        sea: bool = False,
-        **unknown: Any,
-    ):
-        self._setup(
-            num_envs,
-            autoreset_mode,
-            threads,
-            copy,
-            dict(
-                params=params,
-                target_depth=target_depth,
-                start_depth=start_depth,
-                sensor_noise=sensor_noise,
-                obs_mode=obs_mode,
-                action_mode=action_mode,
-                setpoint_exponent=setpoint_exponent,
-                reward_weights=reward_weights,
-                render_mode=render_mode,
-                max_episode_steps=max_episode_steps,
-                on_non_finite=on_non_finite,
-                sea=sea,
-            ),
-            unknown,
-            self._KWARGS,
-        )
+    def __init__(self, num_envs: int = 1, **options: Unpack[BuoyVectorOptions]) -> None:
+        self._setup(num_envs, options)
