@@ -260,6 +260,8 @@ def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, conf
                         "--scenario", "nominal", "--max-episode-steps", "40", "--json", str(tmp_path / "e.json")])
     rows = json.loads((tmp_path / "e.json").read_text())["results"]
     assert rows[0]["energy_wh"] is not None, p.stdout
+    # Loading a model trained with n-step returns does not print SB3's spurious warning.
+    assert "is ignored because a custom" not in p.stderr, p.stderr[-2000:]
 
 
 @pytest.mark.parametrize("spec", [

@@ -23,6 +23,7 @@ import importlib
 import json
 import os
 import re
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -148,7 +149,12 @@ def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], BatchPo
         errors = []
         for algo in algos:
             try:
-                return algo.load(path, device="cpu")
+                with warnings.catch_warnings():
+                    # SB3 2.x warns on loading any model trained with n-step returns (its saved
+                    # replay_buffer_class and n_steps meet again in the constructor); the buffer
+                    # is not used for acting.
+                    warnings.filterwarnings("ignore", message=r"`n_steps=\d+` is ignored because a custom")
+                    return algo.load(path, device="cpu")
             except Exception as e:  # noqa: BLE001 - try the next algorithm
                 errors.append(f"{algo.__name__}: {e}")
         raise OptionError(f"cannot load {path!r} as a Stable-Baselines3 model ({'; '.join(errors)})")
