@@ -5,7 +5,8 @@
 # 16-step returns (SB3's NStepReplayBuffer), which carry the slow dive's reward back to the
 # action that flooded the tanks, and episodes that start at a depth drawn in [0, 62] m, so the
 # hover is in the replay buffer from the start. It reaches the target but does not meet the
-# energy target: its deterministic actions follow the sensor noise (about 15 Wh nominal).
+# energy target (about 15 Wh nominal): its deterministic actions swing from step to step, half
+# on the sensor noise and half in a cycle that stays without it (docs/agents.md, SAC).
 VBSHover-v0:
   n_envs: 16
   n_timesteps: !!float 1.2e6   # about 30 minutes on one core here (gradient-bound)

@@ -1,0 +1,42 @@
+# Trial (stopped at 0.6 M steps, 19-20 min, the two weights side by side, one core each,
+# seed 1): sac_mlp.yaml with the training reward's energy weight raised from 0.1 to 0.3 (w0.3)
+# and 1.0 (w1.0) through `params`, and a linearly decaying learning rate (lin_1e-3) against
+# seed 1's reach-and-lose. The evaluation uses the default reward. Neither came within 1 m of
+# the nominal target: nominal return -2,640 (w0.3) and -2,450 (w1.0) at 0.6 M, 10.6 and 9.0 Wh;
+# at 10-60 m success 0.12 and 0.25. sac_mlp.yaml's seed 1 had success 1.0 nominal at 0.2 and
+# 0.6 M. A heavier energy term made the dive harder to learn, not the hover cheaper.
+# SAC with SB3's plain MlpPolicy on VBSHover-v0 (rl-zoo3 layout; see ppo.yaml for the keys of
+# vbs_gym.tools.train). No custom feature extractor, no LQR structure; the environment settings
+# of ppo_mlp.yaml (heave/trim set-points through the cubic map, targets in [10, 62] m, 600-step
+# episodes) plus exploring starts. Two things made SAC leave the surface (docs/agents.md):
+# 16-step returns (SB3's NStepReplayBuffer), which carry the slow dive's reward back to the
+# action that flooded the tanks, and episodes that start at a depth drawn in [0, 62] m, so the
+# hover is in the replay buffer from the start. It reaches the target but does not meet the
+# energy target: its deterministic actions follow the sensor noise (about 15 Wh nominal).
+VBSHover-v0:
+  n_envs: 16
+  n_timesteps: !!float 1.2e6   # about 30 minutes on one core here (gradient-bound)
+  policy: 'MlpPolicy'
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_reward': 1.0e6}"
+  learning_rate: lin_1e-3
+  buffer_size: 1000000
+  batch_size: 512
+  learning_starts: 10000
+  gamma: 0.99
+  tau: 0.005
+  train_freq: 1              # one gradient step per batch step (16 environment steps)
+  gradient_steps: 1
+  n_steps: 16                # n-step returns
+  ent_coef: 'auto'
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+  env_kwargs:
+    action_mode: heave_trim
+    setpoint_exponent: 3
+    target_depth: [10.0, 62.0]
+    start_depth: [0.0, 62.0]   # exploring starts (training only: the evaluation starts at the surface)
+    max_episode_steps: 600
+    params: {reward: {energy_weight: 0.3}}   # 1.0 in w1.0
+  stagger: true
+  eval_freq: 200000
+  eval_episodes: 16
+  eval_scenarios: [nominal, targets_10_60]
