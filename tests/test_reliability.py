@@ -130,8 +130,8 @@ def test_on_non_finite_is_validated_and_the_keywords_match():
         with pytest.raises(OptionError, match="on_non_finite"):
             VBSHoverVectorEnv(2, on_non_finite=bad)
     # The single and the vector env take the same keywords (one TypedDict each, the vector's
-    # built from the single's): the vector adds exactly its own three.
-    vector_only = {"autoreset_mode", "threads", "copy"}
+    # built from the single's): the vector adds exactly num_envs and its own three.
+    vector_only = {"num_envs", "autoreset_mode", "threads", "copy"}
     for single, vector in ((VBSHoverEnv, VBSHoverVectorEnv), (VBSBuoyEnv, VBSBuoyVectorEnv)):
         assert set(single._KWARGS) == set(vector._KWARGS) - vector_only
         assert vector_only <= set(vector._KWARGS)

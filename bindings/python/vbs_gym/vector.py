@@ -107,8 +107,8 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
     _vehicle = "auv"
     _env_name = "VBSHover-v0"
 
-    #: The keywords the constructor takes besides ``num_envs``.
-    _KWARGS: list[str] = _config.option_names(HoverVectorOptions)
+    #: The keywords the constructor takes (``num_envs`` may be passed by name too).
+    _KWARGS: list[str] = ["num_envs", *_config.option_names(HoverVectorOptions)]
 
     def _setup(self, num_envs: int, options: dict[str, Any]) -> None:
         _config.check_options_known(f"{type(self).__name__}.__init__", options, self._KWARGS)
@@ -462,7 +462,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
     )
     _vehicle = "buoy"
     _env_name = "VBSBuoy-v0"
-    _KWARGS = _config.option_names(BuoyVectorOptions)
+    _KWARGS = ["num_envs", *_config.option_names(BuoyVectorOptions)]
 
     def __init__(self, num_envs: int = 1, **options: Unpack[BuoyVectorOptions]) -> None:
         self._setup(num_envs, options)
