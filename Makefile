@@ -86,7 +86,8 @@ demo: develop
 
 # The benchmark table (vbs-gym bench; about 1 minute after the setup): pure Rust, VectorEnv, SB3,
 # SyncVectorEnv and NumPy at batch 1 to 16384, 1 and 2 threads; JSON in target/bench.json. The
-# criterion benchmark of the core alone: cargo bench -p env-core --bench batch_step.
+# criterion benchmarks of the core alone: cargo bench -p env-core --bench batch_step (the
+# stepper) and --bench stage_cost (the parts of one RK4 stage, per 32-lane block).
 bench: develop
 	$(VENV)/bin/vbs-gym bench --json target/bench.json
 
