@@ -228,8 +228,8 @@ def test_the_evaluation_builds_a_policy_its_own_action_mode(tmp_path):
     assert all(r["energy_wh"] is not None for r in res.rows)
 
 
-def _run(cmd, timeout=300):
-    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+def _run(cmd, timeout=300, **env_vars):
+    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", **env_vars)
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env)
     assert p.returncode == 0, f"{cmd} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}"
     return p
@@ -246,11 +246,15 @@ def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, conf
     its action mode."""
     pytest.importorskip("stable_baselines3")
     out = tmp_path / algo
+    scratch = tmp_path / "tmpdir"
+    scratch.mkdir()
     _run(VBS_GYM + [
         "train", "--algo", algo, "--config", str(AGENTS / "configs" / config), "--timesteps", "4096",
         "--out", str(out), "--seed", "1", "--no-progress", "-v", "0", "--no-tensorboard",
         "--hyperparams", *hp, "eval_freq:2048", "eval_episodes:2",
-    ])
+    ], TMPDIR=str(scratch))
+    # Without TensorBoard no SB3-<date> folder is left in the temporary directory.
+    assert not list(scratch.glob("SB3-*")), sorted(p.name for p in scratch.iterdir())
     data = json.loads(__import__("zipfile").ZipFile(out / "model.zip").read("data"))
     assert data["policy_class"]["__module__"].endswith("policies")
     assert data["vbs_env_kwargs"] == env_kwargs

@@ -337,6 +337,7 @@ def train(
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+    from stable_baselines3.common.logger import HumanOutputFormat, Logger
     from stable_baselines3.common.utils import set_random_seed
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
@@ -398,6 +399,11 @@ def train(
     )
 
     model.vbs_env_kwargs = policy_env_kwargs(env_kwargs)
+    if not tensorboard:
+        # Without TensorBoard, SB3's own logger still makes an empty folder in the temporary
+        # directory (SB3-<date and time>) at every learn(): the same output (the stdout table
+        # at verbose >= 1, nothing at 0) without a folder.
+        model.set_logger(Logger(None, [HumanOutputFormat(sys.stdout)] if verbose >= 1 else []))
     if init_from is not None:
         model.set_parameters(os.fspath(init_from), exact_match=True, device="cpu")
         # The policy was trained on observations normalised by stage 1's statistics: start from
