@@ -228,6 +228,34 @@ def test_the_evaluation_builds_a_policy_its_own_action_mode(tmp_path):
     assert all(r["energy_wh"] is not None for r in res.rows)
 
 
+def test_a_policy_carries_its_observation_and_action_parameters(tmp_path):
+    """A policy trained with a non-default ballast loop (``params.action``) keeps that section
+    in its file, and the evaluation lays it over each scenario's parameters: the scenario's
+    water and plant stay, the policy's action section is the one trained on."""
+    from vbs_gym.evaluation import scenario_kwargs
+    from vbs_gym.evaluation.policies import _with_env_kwargs, policy_kwargs_over
+    from vbs_gym.tools.train import policy_env_kwargs
+
+    gain = {"action": {"ballast_gain": 0.25}, "reward": {"energy_weight": 0.3}}
+    path = tmp_path / "gain.json"
+    path.write_text(json.dumps(gain))
+    for params in (gain, str(path)):
+        kw = policy_env_kwargs({"action_mode": "heave_trim", "setpoint_exponent": 3, "params": params,
+                                "target_depth": [10.0, 62.0]})
+        # Only what the policy's inputs and outputs mean travels; the reward is the training's.
+        assert kw == {"action_mode": "heave_trim", "setpoint_exponent": 3,
+                      "params": {"action": {"ballast_gain": 0.25}}}
+    assert policy_env_kwargs({"action_mode": "ballast"}) == {"action_mode": "ballast"}
+    merged = policy_kwargs_over(scenario_kwargs("pycnocline"), kw)
+    assert merged["params"]["water"]["pycnocline"]["enabled"] is True
+    assert merged["params"]["action"]["ballast_gain"] == 0.25 and merged["action_mode"] == "heave_trim"
+    env = gym.make_vec("VBSHover-v0", num_envs=1, **merged)
+    assert env.params["action"]["ballast_gain"] == 0.25 and env.params["water"]["pycnocline"]["enabled"]
+    env.close()
+    with pytest.raises(vbs_gym.OptionError, match="only the sections"):
+        _with_env_kwargs(lambda envs: None, {"params": {"reward": {"energy_weight": 1.0}}})
+
+
 def _run(cmd, timeout=300, **env_vars):
     env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", **env_vars)
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env)

@@ -53,7 +53,7 @@ import numpy as np
 from .. import _core
 from .._core import OptionError
 from .metrics import CI_METRICS, METRICS, ROBUST_METRICS, Traces, aggregate, bootstrap_ci, cvar, episode_metrics
-from .policies import BASELINES, BatchPolicy, policy_factory
+from .policies import BASELINES, BatchPolicy, policy_factory, policy_kwargs_over
 from .scenarios import SCENARIOS, scenario_kwargs
 
 __all__ = [
@@ -290,9 +290,9 @@ def evaluate(
     try:
         for s in scen:
             for name, (_, factory) in zip(names, specs):
-                # The environments this policy needs (a trained policy's action mode) over the
-                # scenario's.
-                kw = {**scenario_kwargs(s, env_kwargs), **getattr(factory, "env_kwargs", {})}
+                # The environments this policy needs (a trained policy's action mode, its
+                # observation and action parameters) over the scenario's.
+                kw = policy_kwargs_over(scenario_kwargs(s, env_kwargs), getattr(factory, "env_kwargs", {}))
                 bar.describe(f"{name} / {s}")
                 t1 = time.perf_counter()
                 per_ep, tr = run_policy(factory, kw, episodes, seed, max_episode_steps, bar)

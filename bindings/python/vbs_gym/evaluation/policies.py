@@ -12,8 +12,8 @@ a display name and a factory that makes the policy for a vector env.
 A trained policy may need environments other than the scenario's defaults: one trained with
 ``action_mode="heave_trim"`` commands set-points, not pump flows. Its factory then carries
 ``env_kwargs`` (read from the SB3 zip's ``vbs_env_kwargs`` or the torch module's attribute of
-that name, which the trainers save), and the evaluation builds that policy's environments with
-them. A model trained on a shorter observation (the nine entries before the learning entries
+that name, which the trainers save; with the observation and action sections of the training's
+``params`` where it set them), and the evaluation builds that policy's environments with them. A model trained on a shorter observation (the nine entries before the learning entries
 were appended) reads the first entries of the row, which are the same quantities.
 """
 
@@ -31,7 +31,7 @@ import numpy as np
 
 from .._core import OptionError
 
-__all__ = ["BASELINES", "NAMED", "TUNED", "BatchPolicy", "policy_factory", "baseline_kwargs"]
+__all__ = ["BASELINES", "NAMED", "TUNED", "BatchPolicy", "policy_factory", "baseline_kwargs", "policy_kwargs_over"]
 
 BASELINES = ("lqr", "lqg", "pid")
 
@@ -52,7 +52,13 @@ _SWEEP = re.compile(r"^(lqr|lqg)_r([0-9]+(?:\.[0-9]*)?(?:e[+-]?[0-9]+)?)$|^pid_d
 #: The environment keywords a trained policy depends on (what its action means): a policy file
 #: names them (an SB3 zip's ``vbs_env_kwargs``, a torch module's attribute) so that the
 #: evaluation builds the environments it was trained on.
-POLICY_ENV_KEYS = ("action_mode", "setpoint_exponent")
+POLICY_ENV_KEYS = ("action_mode", "setpoint_exponent", "params")
+
+#: The parameter sections a trained policy depends on, carried under ``params``: what its
+#: observation entries (their scales) and its action (the ballast loop's gain and dead band, the
+#: set-point map) mean. The evaluation lays them over each scenario's parameters; the plant,
+#: the water and the reward stay the scenario's.
+POLICY_PARAM_SECTIONS = ("observation", "action")
 
 
 def baseline_kwargs(spec: str) -> tuple[str, dict[str, Any]] | None:
@@ -110,8 +116,26 @@ def _with_env_kwargs(make: Callable[[Any], BatchPolicy], env_kwargs: Any) -> Cal
     unknown = set(kw) - set(POLICY_ENV_KEYS)
     if unknown:
         raise OptionError(f"a policy file names unknown environment keywords {sorted(unknown)}")
+    params = kw.get("params", {})
+    if not isinstance(params, dict) or set(params) - set(POLICY_PARAM_SECTIONS):
+        raise OptionError(
+            f"a policy file's params may hold only the sections {list(POLICY_PARAM_SECTIONS)}, got "
+            f"{sorted(params) if isinstance(params, dict) else type(params).__name__}"
+        )
     make.env_kwargs = kw  # type: ignore[attr-defined]
     return make
+
+
+def policy_kwargs_over(kwargs: dict[str, Any], policy_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """A scenario's environment keywords with a policy's (:data:`POLICY_ENV_KEYS`) laid over
+    them; the policy's ``params`` sections are merged into the scenario's parameters, not put
+    in their place."""
+    from .._config import load_params, merge_params
+
+    out = {**kwargs, **{k: v for k, v in policy_kwargs.items() if k != "params"}}
+    if policy_kwargs.get("params"):
+        out["params"] = merge_params(load_params(kwargs.get("params")), policy_kwargs["params"])
+    return out
 
 
 def _prefix(obs: np.ndarray, n: int) -> np.ndarray:

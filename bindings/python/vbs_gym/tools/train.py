@@ -191,10 +191,18 @@ def _normalize_kwargs(v: Any, gamma: float) -> dict[str, Any] | None:
 
 
 def policy_env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
-    """The part of the training environments' keywords that a policy needs at evaluation."""
-    from ..evaluation.policies import POLICY_ENV_KEYS
+    """The part of the training environments' keywords that a policy needs at evaluation: its
+    action mode and set-point map, and the observation and action sections of ``params`` (a
+    dict or a JSON file's path) where the training set them."""
+    from .._config import load_params
+    from ..evaluation.policies import POLICY_ENV_KEYS, POLICY_PARAM_SECTIONS
 
-    return {k: env_kwargs[k] for k in POLICY_ENV_KEYS if env_kwargs.get(k) is not None}
+    out = {k: env_kwargs[k] for k in POLICY_ENV_KEYS if k != "params" and env_kwargs.get(k) is not None}
+    params = load_params(env_kwargs.get("params"))
+    sections = {k: params[k] for k in POLICY_PARAM_SECTIONS if params.get(k)}
+    if sections:
+        out["params"] = sections
+    return out
 
 
 def save_model(model: Any, path: str) -> None:
