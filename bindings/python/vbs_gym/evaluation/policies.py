@@ -13,8 +13,9 @@ A trained policy may need environments other than the scenario's defaults: one t
 ``action_mode="heave_trim"`` commands set-points, not pump flows. Its factory then carries
 ``env_kwargs`` (read from the SB3 zip's ``vbs_env_kwargs`` or the torch module's attribute of
 that name, which the trainers save; with the observation and action sections of the training's
-``params`` where it set them), and the evaluation builds that policy's environments with them. A model trained on a shorter observation (the nine entries before the learning entries
-were appended) reads the first entries of the row, which are the same quantities.
+``params`` where it set them), and the evaluation builds that policy's environments with them.
+A model trained on a shorter observation (the nine entries before the learning entries were
+appended) reads the first entries of the row, which are the same quantities.
 """
 
 from __future__ import annotations
