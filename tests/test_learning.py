@@ -223,6 +223,10 @@ def test_the_evaluation_builds_a_policy_its_own_action_mode(tmp_path):
     save_model(model, str(path))
     _, make = policy_factory(str(path))
     assert make.env_kwargs == kw
+    # The parameter sections a policy carries survive the zip's JSON.
+    model.vbs_env_kwargs = {**kw, "params": {"action": {"ballast_gain": 0.25}}}
+    save_model(model, str(tmp_path / "g.zip"))
+    assert policy_factory(str(tmp_path / "g.zip"))[1].env_kwargs == model.vbs_env_kwargs
     res = vbs_gym.evaluate([str(path), "lqr"], ["nominal"], episodes=2, max_episode_steps=30)
     assert [r["policy"] for r in res.rows] == ["m.zip", "lqr"]
     assert all(r["energy_wh"] is not None for r in res.rows)
