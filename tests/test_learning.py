@@ -195,6 +195,31 @@ def test_setpoint_exponent_errors_are_clear(kwargs, match):
         gym.make("VBSHover-v0", **kwargs)
 
 
+def test_the_command_weight_smooths_the_observed_command_in_both_env_kinds():
+    """params action.command_weight w: the command in effect c = c + w (a - c), observed."""
+    params = {"action": {"command_weight": 0.5}}
+    env = gym.make("VBSHover-v0", action_mode="heave_trim", setpoint_exponent=3, sensor_noise=False, params=params)
+    venv = gym.make_vec("VBSHover-v0", num_envs=3, action_mode="heave_trim", setpoint_exponent=3,
+                        sensor_noise=False, params=params)
+    env.reset(seed=0)
+    venv.reset(seed=0)
+    idx = [_core.AUV_OBS_NAMES.index("last_command1"), _core.AUV_OBS_NAMES.index("last_command2")]
+    c = np.zeros(2)
+    for a in ([0.8, -0.4], [0.8, -0.4], [2.0, 0.0]):
+        obs, *_ = env.step(np.array(a, np.float32))
+        vobs, *_ = venv.step(np.tile(np.array(a, np.float32), (3, 1)))
+        c = c + 0.5 * (np.clip(np.array(a, np.float32).astype(np.float64), -1, 1) - c)
+        np.testing.assert_array_equal(obs[idx], c.astype(np.float32))
+        np.testing.assert_array_equal(vobs[0], obs)
+    np.testing.assert_allclose(obs[idx], [0.8, -0.15], rtol=1e-6)  # 0.4, 0.6, 0.8 and -0.2, -0.3, -0.15
+
+
+@pytest.mark.parametrize("weight", [0.0, 1.5, float("nan"), "0.3"])
+def test_command_weight_errors_are_clear(weight):
+    with pytest.raises(vbs_gym.ParameterError, match=r"action\.command_weight"):
+        gym.make("VBSHover-v0", params={"action": {"command_weight": weight}})
+
+
 def test_action_mode_errors_are_clear_and_the_baselines_refuse_set_points():
     with pytest.raises(vbs_gym.ParameterError, match="did you mean 'ballast'"):
         gym.make("VBSHover-v0", action_mode="balast")

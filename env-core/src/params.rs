@@ -69,10 +69,22 @@ pub struct Action {
     /// takes no shaping and refuses any p but 1.
     #[serde(default = "default_setpoint_exponent")]
     pub setpoint_exponent: u32,
+    /// Weight w of each new action in the command in effect, an exponential smoothing in
+    /// action units: c(t) = c(t-1) + w (clip(a(t)) - c(t-1)), from c = 0 at a reset. 1 (the
+    /// default) applies each action as given, bit for bit. In every mode; the observation's
+    /// `last_command` entries are c, so the filter's state is observed. A ballast controller's
+    /// command prefilter: a policy whose action swings from step to step (a period-2 cycle) no
+    /// longer drives its set-points across the dead band on every step.
+    #[serde(default = "default_command_weight")]
+    pub command_weight: f64,
 }
 
 fn default_setpoint_exponent() -> u32 {
     1
+}
+
+fn default_command_weight() -> f64 {
+    1.0
 }
 
 /// The largest `action.setpoint_exponent` accepted.
@@ -85,6 +97,7 @@ impl Default for Action {
             ballast_deadband: 0.03,
             ballast_gain: 1.0,
             setpoint_exponent: 1,
+            command_weight: 1.0,
         }
     }
 }
@@ -851,6 +864,7 @@ impl Params {
         let a = &self.action;
         v.non_negative("action.ballast_deadband", a.ballast_deadband)?;
         v.within("action.ballast_gain", a.ballast_gain, 1e-6, 1.0)?;
+        v.within("action.command_weight", a.command_weight, 1e-3, 1.0)?;
         if !(1..=MAX_SETPOINT_EXPONENT).contains(&a.setpoint_exponent) {
             return Err(Error::param(
                 "action.setpoint_exponent",

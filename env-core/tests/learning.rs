@@ -361,3 +361,119 @@ fn the_setpoint_exponent_is_validated() {
     let loaded: Params = serde_json::from_value(tree).unwrap();
     assert_eq!(loaded.action.setpoint_exponent, 1);
 }
+
+#[test]
+fn the_command_weight_smooths_the_command_in_effect() {
+    // c(t) = c(t-1) + w (clip(a(t)) - c(t-1)) from c = 0 at the reset, observed as
+    // `last_command`; the same arithmetic here gives the same bits.
+    for mode in [ActionMode::Flow, ActionMode::HeaveTrim] {
+        let mut p = quiet_auv();
+        p.action.mode = mode;
+        p.action.command_weight = 0.3;
+        let w = p.action.command_weight;
+        let mut one = One::new(p);
+        let mut c = [0.0f64; 2];
+        for k in 0..40 {
+            let a = if k < 20 { [0.9, 1.7] } else { [-0.4, -0.25] };
+            one.step(&a);
+            for t in 0..2 {
+                c[t] += w * (a[t].clamp(-1.0, 1.0) - c[t]);
+            }
+            assert_eq!(one.out.obs[11..13], [c[0] as f32, c[1] as f32], "{mode:?} step {k}");
+        }
+    }
+    // A constant action is reached geometrically: the set-points end where the unsmoothed
+    // ones do, within the dead band.
+    let mut p = quiet_auv();
+    p.action.command_weight = 0.3;
+    let cap = p.vbs.tank_capacity;
+    let band = p.action.ballast_deadband;
+    let (ballast, _) = ballast_run(p, ActionMode::HeaveTrim, [0.3, 0.2], 150);
+    let last = ballast.last().unwrap();
+    assert!((last[0] - 0.5 * cap).abs() <= band + 1e-9, "{last:?}");
+    assert!((last[1] - 0.1 * cap).abs() <= band + 1e-9, "{last:?}");
+}
+
+#[test]
+fn the_command_weight_damps_a_period_two_cycle_below_the_dead_band() {
+    // Heave actions +-0.8 on alternate steps, cubic set-points. Unsmoothed, the set-point swings
+    // by +-0.51 of the tank and the pumps run on about half the steps (each reversal waits for
+    // the valve). With weight w the command settles
+    // into a cycle of amplitude w a / (2 - w) (0.141 at w = 0.3): 0.0028 of the tank, inside
+    // the dead band, so the pumps stop.
+    let run = |w: f64| {
+        let mut p = quiet_auv();
+        p.action.mode = ActionMode::HeaveTrim;
+        p.action.setpoint_exponent = 3;
+        p.action.command_weight = w;
+        p.episode.max_time = 1e4;
+        let mut one = One::new(p);
+        let (mut commands, mut running) = (vec![], 0);
+        for k in 0..200 {
+            let s = one.env.state(0).unwrap();
+            one.env.set_state(0, [0.0, 0.0, 0.0, 30.0, s[4], s[5]]).unwrap();
+            one.step(&[if k % 2 == 0 { 0.8 } else { -0.8 }, 0.0]);
+            commands.push(one.out.obs[11] as f64);
+            if k >= 100 && (one.out.pump_flow[0] != 0.0 || one.out.pump_flow[1] != 0.0) {
+                running += 1;
+            }
+        }
+        (commands, running)
+    };
+    let (_, running_raw) = run(1.0);
+    assert!(running_raw > 40, "unsmoothed, the pumps ran on {running_raw} of 100 steps");
+    let (commands, running) = run(0.3);
+    assert_eq!(running, 0, "smoothed, a pump ran on {running} of 100 steps");
+    let amplitude = 0.3 * 0.8 / (2.0 - 0.3);
+    for c in &commands[100..] {
+        assert!((c.abs() - amplitude).abs() < 1e-6, "{c} against {amplitude}");
+    }
+}
+
+#[test]
+fn the_command_weight_keeps_a_batch_equal_to_lone_environments() {
+    // The block path (a batch) and the scalar path (one environment) smooth alike, with noise.
+    let mut p = Params::auv();
+    p.action.mode = ActionMode::HeaveTrim;
+    p.action.setpoint_exponent = 3;
+    p.action.command_weight = 0.4;
+    let n = 7;
+    let mut batch = BatchEnv::new(p.clone(), n, 20).unwrap();
+    let mut singles: Vec<One> = (0..n)
+        .map(|i| {
+            let env = BatchEnv::new(p.clone(), 1, 20 + i as u64).unwrap();
+            let out = StepOutput::new(&env);
+            One { env, out }
+        })
+        .collect();
+    let mut out = StepOutput::new(&batch);
+    for k in 0..60 {
+        let a: Vec<f64> = (0..2 * n).map(|j| (((j * 5 + k * 11) % 13) as f64 / 6.0 - 1.0) * 1.2).collect();
+        batch.step(&a, out.buffers()).unwrap();
+        for (i, one) in singles.iter_mut().enumerate() {
+            one.step(&a[2 * i..2 * i + 2]);
+            let d = batch.obs_dim();
+            assert_eq!(one.out.obs[..], out.obs[d * i..d * (i + 1)], "env {i} step {k}");
+            assert_eq!(one.out.ballast[0].to_bits(), out.ballast[2 * i].to_bits());
+        }
+    }
+}
+
+#[test]
+fn the_command_weight_is_validated() {
+    let mut p = Params::auv();
+    for bad in [0.0, -0.5, 1.5, f64::NAN, f64::INFINITY] {
+        p.action.command_weight = bad;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("action.command_weight"), "{e}");
+    }
+    for good in [1e-3, 0.3, 1.0] {
+        p.action.command_weight = good;
+        p.validate().unwrap();
+    }
+    // A parameter file written before the field existed still loads, unsmoothed.
+    let mut tree: serde_json::Value = serde_json::to_value(Params::auv()).unwrap();
+    tree["action"].as_object_mut().unwrap().remove("command_weight");
+    let loaded: Params = serde_json::from_value(tree).unwrap();
+    assert_eq!(loaded.action.command_weight, 1.0);
+}

@@ -306,6 +306,10 @@ class VBSHoverEnv(_VBSEnv):
       tank 2 clip(h - t), through the same loop. The recommended training configurations use
       this mode.
 
+    ``params={"action": {"command_weight": w}}`` (w in [0.001, 1], default 1) smooths the
+    command in effect in any mode, c = c + w (a - c) from 0 at a reset; entries 11-12 of the
+    observation are c. ``sac_mlp.yaml`` trains with w = 0.3.
+
     Values outside [-1, 1] are clipped; NaN or infinite values raise
     :class:`vbs_gym.ActionError`. A float32/float64 array or a list of numbers of shape
     ``(2,)``; integers (in a list or an int array) are taken as floats.
@@ -326,7 +330,7 @@ class VBSHoverEnv(_VBSEnv):
     | 7-8 | pump flow 1 / 2, kg/s                         | max flow 5 kg/min    |
     | 9   | depth error, fine: tanh(e / 1 m)              | 1 m                  |
     | 10  | heave velocity, fine: tanh(w / 0.05 m/s)      | 0.05 m/s             |
-    | 11-12 | the last action (clipped; 0 after a reset)  | 1                    |
+    | 11-12 | the command in effect: the last action, clipped (smoothed with ``action.command_weight`` < 1); 0 after a reset | 1 |
     | 13  | depth-error integral, m s (while abs(e) < 3 m)| 100 m s (clamped)    |
 
     With ``obs_mode="sensors"`` (default) these are sensor readings; with ``"state"`` the
@@ -395,7 +399,8 @@ class VBSHoverEnv(_VBSEnv):
       ``TimeLimit``). Learnable as shipped: the termination cost, the 30 deg pitch limit, the
       observation's learning entries 9-13 (14 entries, against 9), ``action_mode`` and
       ``setpoint_exponent``; returns of episodes that survive are unchanged. ``start_depth``
-      (exploring starts, off by default).
+      (exploring starts, off by default). ``action.command_weight`` (command smoothing, off
+      by default).
     """
 
     _vehicle = "auv"

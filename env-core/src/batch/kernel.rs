@@ -47,19 +47,26 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
         }
     }
 
-    /// Environment `i`'s pump commands and its action clipped to [-1, 1] (docs/model.md
-    /// section 12). In flow mode the commands are the action. In the set-point modes the action
-    /// sets each tank's ballast target (a fraction of the capacity) and the ballast loop asks
-    /// for the flow that moves `ballast_gain` of the measured error in one control period, or
-    /// none within the dead band.
+    /// Environment `i`'s pump commands and the command in effect (docs/model.md section 12):
+    /// its action clipped to [-1, 1], smoothed by `command_weight` when that is below 1. In flow
+    /// mode the pump commands are the command in effect. In the set-point modes it sets each
+    /// tank's ballast target (a fraction of the capacity) and the ballast loop asks for the flow
+    /// that moves `ballast_gain` of the measured error in one control period, or none within
+    /// the dead band.
     #[inline(always)]
     fn pump_commands(&self, lane: &Lane, actions: &[f64], i: usize) -> ([f64; 2], [f64; 2]) {
         let tanks = self.dims.tanks;
+        let a = &self.params.action;
         let mut action = [0.0; 2];
+        let last = [lane.last_command1, lane.last_command2];
         for t in 0..tanks {
             action[t] = actions[i * tanks + t].clamp(-1.0, 1.0);
+            // Branch rather than always blend: c + 1 (a - c) is not always a in floating point,
+            // and a weight of 1 must leave the command as given, bit for bit.
+            if a.command_weight < 1.0 {
+                action[t] = last[t] + a.command_weight * (action[t] - last[t]);
+            }
         }
-        let a = &self.params.action;
         let cap = self.params.vbs.tank_capacity;
         let shape = |x: f64| shape_setpoint(x, a.setpoint_exponent);
         let setpoints = match a.mode {
