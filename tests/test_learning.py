@@ -295,7 +295,8 @@ def _run(cmd, timeout=300, **env_vars):
 @pytest.mark.parametrize("algo,config,hp,env_kwargs", [
     ("ppo", "ppo_mlp.yaml", ["n_steps:64", "batch_size:512"], {"action_mode": "heave_trim", "setpoint_exponent": 3}),
     ("sac", "sac_mlp.yaml", ["learning_starts:500", "batch_size:64", "buffer_size:10000"],
-     {"action_mode": "heave_trim", "setpoint_exponent": 3}),
+     {"action_mode": "heave_trim", "setpoint_exponent": 3,
+      "params": {"action": {"ballast_gain": 0.25, "command_weight": 0.3}}}),
 ])
 def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, config, hp, env_kwargs):
     """Each recommended config trains for a few thousand steps with its own settings (plain

@@ -1,12 +1,17 @@
 # SAC with SB3's plain MlpPolicy on VBSHover-v0 (rl-zoo3 layout; see ppo.yaml for the keys of
 # vbs_gym.tools.train). No custom feature extractor, no LQR structure; the environment settings
 # of ppo_mlp.yaml (heave/trim set-points through the cubic map, targets in [10, 62] m, 600-step
-# episodes) plus exploring starts. Two things made SAC leave the surface (docs/agents.md):
-# 16-step returns (SB3's NStepReplayBuffer), which carry the slow dive's reward back to the
-# action that flooded the tanks, and episodes that start at a depth drawn in [0, 62] m, so the
-# hover is in the replay buffer from the start. It reaches the target but does not meet the
-# energy target (about 15 Wh nominal): its deterministic actions swing from step to step, half
-# on the sensor noise and half in a cycle that stays without it (docs/agents.md, SAC).
+# episodes) plus exploring starts, a gentler ballast loop and command smoothing
+# (docs/agents.md, SAC):
+# - 16-step returns (SB3's NStepReplayBuffer) carry the slow dive's reward back to the action
+#   that flooded the tanks, and episodes that start at a depth drawn in [0, 62] m put the hover
+#   in the replay buffer from the start: without both SAC did not leave the surface.
+# - SAC's deterministic actions swing from step to step. `action.command_weight` 0.3 (the
+#   command in effect c = c + 0.3 (a - c), observed as last_command) keeps those swings from
+#   crossing the ballast loop's dead band, and `action.ballast_gain` 0.25 asks for a flow in
+#   proportion to set-point errors up to 0.33 kg. The policy file carries both.
+# Result (seeds 1-4, 1.2 M steps, about 28 minutes each on one core): not every seed reaches the
+# target within the budget, and the best does not meet the energy target; docs/agents.md.
 VBSHover-v0:
   n_envs: 16
   n_timesteps: !!float 1.2e6   # about 30 minutes on one core here (gradient-bound)
@@ -29,6 +34,7 @@ VBSHover-v0:
     target_depth: [10.0, 62.0]
     start_depth: [0.0, 62.0]   # exploring starts (training only: the evaluation starts at the surface)
     max_episode_steps: 600
+    params: {action: {ballast_gain: 0.25, command_weight: 0.3}}
   stagger: true
   eval_freq: 200000
   eval_episodes: 16

@@ -1,0 +1,36 @@
+# Trial (one core each, two runs side by side): sac_mlp.yaml with command smoothing, at two
+# weights. The w0.3 runs (seeds 1 and 2, then 3 and 4) became sac_mlp.yaml; their curves are
+# agents/curves/sac_mlp_seed*. This folder keeps w0.2 (`action.command_weight` 0.2, everything
+# else the same), seeds 1 and 2, 1.2 M steps each (28.2 and 28.3 min), evaluated by the
+# training's callback (16 episodes per scenario) into each seed's eval.jsonl.
+# Result: seed 1 0.295 m / 4.65 Wh / success 1.0 nominal at 0.8 M, 2.12 m at 1.0 M, 0.354 m /
+# 5.93 Wh at 1.2 M with 10-60 m success 0.56 (0.81 m); seed 2 never within 1 m nominal. Less
+# energy than w0.3 where it hovers, less precise and slower to learn the hover.
+VBSHover-v0:
+  n_envs: 16
+  n_timesteps: !!float 1.2e6
+  policy: 'MlpPolicy'
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_reward': 1.0e6}"
+  learning_rate: !!float 1e-3
+  buffer_size: 1000000
+  batch_size: 512
+  learning_starts: 10000
+  gamma: 0.99
+  tau: 0.005
+  train_freq: 1              # one gradient step per batch step (16 environment steps)
+  gradient_steps: 1
+  n_steps: 16                # n-step returns
+  ent_coef: 'auto'
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+  env_kwargs:
+    action_mode: heave_trim
+    setpoint_exponent: 3
+    target_depth: [10.0, 62.0]
+    start_depth: [0.0, 62.0]   # exploring starts (training only: the evaluation starts at the surface)
+    max_episode_steps: 600
+    params: {action: {ballast_gain: 0.25, command_weight: 0.2}}
+  stagger: true
+  eval_freq: 200000
+  checkpoint_freq: 200000
+  eval_episodes: 16
+  eval_scenarios: [nominal, targets_10_60]
