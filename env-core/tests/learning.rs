@@ -421,7 +421,10 @@ fn the_command_weight_damps_a_period_two_cycle_below_the_dead_band() {
         (commands, running)
     };
     let (_, running_raw) = run(1.0);
-    assert!(running_raw > 40, "unsmoothed, the pumps ran on {running_raw} of 100 steps");
+    assert!(
+        running_raw > 40,
+        "unsmoothed, the pumps ran on {running_raw} of 100 steps"
+    );
     let (commands, running) = run(0.3);
     assert_eq!(running, 0, "smoothed, a pump ran on {running} of 100 steps");
     let amplitude = 0.3 * 0.8 / (2.0 - 0.3);
@@ -448,7 +451,9 @@ fn the_command_weight_keeps_a_batch_equal_to_lone_environments() {
         .collect();
     let mut out = StepOutput::new(&batch);
     for k in 0..60 {
-        let a: Vec<f64> = (0..2 * n).map(|j| (((j * 5 + k * 11) % 13) as f64 / 6.0 - 1.0) * 1.2).collect();
+        let a: Vec<f64> = (0..2 * n)
+            .map(|j| (((j * 5 + k * 11) % 13) as f64 / 6.0 - 1.0) * 1.2)
+            .collect();
         batch.step(&a, out.buffers()).unwrap();
         for (i, one) in singles.iter_mut().enumerate() {
             one.step(&a[2 * i..2 * i + 2]);
