@@ -72,6 +72,11 @@ _VERSION_HISTORY = """
 """
 
 
+def _keywords(options: Any) -> list[str]:
+    """The keywords a vector env's constructor takes: ``num_envs`` (by name too) and the keys of ``options``."""
+    return ["num_envs", *_config.option_names(options)]
+
+
 def _threads(threads: Any) -> int:
     """A positive int thread count (the core checks the upper bound); OptionError otherwise."""
     if (
@@ -108,7 +113,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
     _env_name = "VBSHover-v0"
 
     #: The keywords the constructor takes (``num_envs`` may be passed by name too).
-    _KWARGS: list[str] = ["num_envs", *_config.option_names(HoverVectorOptions)]
+    _KWARGS: list[str] = _keywords(HoverVectorOptions)
 
     def _setup(self, num_envs: int, options: dict[str, Any]) -> None:
         _config.check_options_known(f"{type(self).__name__}.__init__", options, self._KWARGS)
@@ -462,7 +467,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
     )
     _vehicle = "buoy"
     _env_name = "VBSBuoy-v0"
-    _KWARGS = ["num_envs", *_config.option_names(BuoyVectorOptions)]
+    _KWARGS = _keywords(BuoyVectorOptions)
 
     def __init__(self, num_envs: int = 1, **options: Unpack[BuoyVectorOptions]) -> None:
         self._setup(num_envs, options)
