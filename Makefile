@@ -74,12 +74,13 @@ test-rllib: develop $(RLLIB_STAMP)
 # The shipped policy (agents/policies/, see its README) beside the LQR, the LQG and the PID on the
 # eval suite: prints the table, writes runs/demo/eval.json and trace plots runs/demo/trace_*.png.
 DEMO_POLICY := agents/policies/ppo_lqr_gains.zip@agents/policies/ppo_lqr_gains_vecnormalize.pkl
-# The plain-MLP policies (docs/agents.md): SB3 PPO and torchrl PPO, heave/trim set-points.
+# The plain-MLP policies (docs/agents.md): SB3 PPO, SB3 SAC and torchrl PPO, heave/trim set-points.
 DEMO_MLP := agents/policies/ppo_mlp.zip@agents/policies/ppo_mlp_vecnormalize.pkl
+DEMO_SAC := agents/policies/sac_mlp.zip@agents/policies/sac_mlp_vecnormalize.pkl
 DEMO_TORCHRL := agents/policies/torchrl_ppo_mlp.pt
 demo: develop
 	mkdir -p runs/demo
-	$(VENV)/bin/vbs-gym eval --policy $(DEMO_MLP) --policy $(DEMO_TORCHRL) --policy $(DEMO_POLICY) \
+	$(VENV)/bin/vbs-gym eval --policy $(DEMO_MLP) --policy $(DEMO_SAC) --policy $(DEMO_TORCHRL) --policy $(DEMO_POLICY) \
 		--policy lqr --policy lqg --policy pid \
 		--policy lqr_tuned --policy lqg_tuned --policy mpc \
 		--plots runs/demo --json runs/demo/eval.json

@@ -296,7 +296,7 @@ def _run(cmd, timeout=300, **env_vars):
     ("ppo", "ppo_mlp.yaml", ["n_steps:64", "batch_size:512"], {"action_mode": "heave_trim", "setpoint_exponent": 3}),
     ("sac", "sac_mlp.yaml", ["learning_starts:500", "batch_size:64", "buffer_size:10000"],
      {"action_mode": "heave_trim", "setpoint_exponent": 3,
-      "params": {"action": {"ballast_gain": 0.25, "command_weight": 0.3}}}),
+      "params": {"action": {"ballast_gain": 0.25, "command_weight": 0.5}}}),
 ])
 def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, config, hp, env_kwargs):
     """Each recommended config trains for a few thousand steps with its own settings (plain
@@ -328,6 +328,7 @@ def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, conf
 
 @pytest.mark.parametrize("spec", [
     "agents/policies/ppo_mlp.zip@agents/policies/ppo_mlp_vecnormalize.pkl",
+    "agents/policies/sac_mlp.zip@agents/policies/sac_mlp_vecnormalize.pkl",
     "agents/policies/torchrl_ppo_mlp.pt",
 ])
 def test_the_shipped_plain_mlp_policies_reach_and_hold_the_target(spec):

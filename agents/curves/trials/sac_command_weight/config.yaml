@@ -1,14 +1,21 @@
-# Trial (one core each, two runs side by side): sac_mlp.yaml with other command-smoothing
-# weights. The w0.3 runs (seeds 1-4) are sac_mlp.yaml's curves, agents/curves/sac_mlp_seed*.
-# This folder keeps w0.2 and w0.5 (`action.command_weight`, everything else the same; the
-# config below is w0.2), seeds 1 and 2 each, 1.2 M steps (28.2-28.3 and 27.9-28.0 min),
-# evaluated by the training's callback (16 episodes per scenario) into each seed's eval.jsonl.
-# Result:
-# - w0.2: seed 1 0.295 m / 4.65 Wh / success 1.0 nominal at 0.8 M, 2.12 m at 1.0 M, 0.354 m /
-#   5.93 Wh at 1.2 M with 10-60 m success 0.56 (0.81 m); seed 2 never within 1 m nominal.
-# - w0.5: seed 1 0.141 m / 4.43 Wh nominal, 0.297 m / 3.50 Wh at 10-60 m, success 1.0 on both
-#   at 1.2 M (32 episodes of seeds 0-31: 0.144 m / 4.41 Wh and 0.243 m / 3.51 Wh); seed 2
-#   within 1 m nominal at 0.4 and 1.0 M (0.87 and 0.62 m, 11.3 and 7.8 Wh), 1.66 m at 1.2 M.
+# Trial (one core each, two runs side by side): the SAC config with a fixed learning rate 1e-3
+# and other command-smoothing weights (`action.command_weight`, everything else the same; the
+# config below is w0.2). 1.2 M steps each, evaluated by the training's callback (16 episodes per
+# scenario) into each seed's eval.jsonl.
+# - w0.3 (seeds 1-4, 26.7-28.3 min): the recommended config before the falling learning rate;
+#   its own config is w0.3/config.yaml. Seed 1 0.136 m / 7.34 Wh nominal, 0.250 m / 3.57 Wh at
+#   10-60 m at 1.2 M (32 episodes of seeds 0-31: 0.149 m / 7.73 Wh, 0.258 m / 4.30 Wh); seed 2
+#   never within 1 m nominal; seed 3 held the nominal target at 1.0 M and lost it; seed 4
+#   0.496 m nominal, 10-60 m success 0.38 at the end.
+# - w0.2 (seeds 1 and 2, 28.2-28.3 min): seed 1 0.295 m / 4.65 Wh / success 1.0 nominal at
+#   0.8 M, 2.12 m at 1.0 M, 0.354 m / 5.93 Wh at 1.2 M with 10-60 m success 0.56 (0.81 m);
+#   seed 2 never within 1 m nominal.
+# - w0.5 (seeds 1-4, 27.9-31.6 min; seeds 3 and 4 shared the cores with short evaluations):
+#   seed 1 0.141 m / 4.43 Wh nominal, 0.297 m / 3.50 Wh at 10-60 m, success 1.0 on both at
+#   1.2 M (32 episodes of seeds 0-31: 0.144 m / 4.41 Wh and 0.243 m / 3.51 Wh); seed 2 within
+#   1 m nominal at 0.4 and 1.0 M (0.87 and 0.62 m, 11.3 and 7.8 Wh), 1.66 m at 1.2 M; seed 3
+#   0.290 m / 2.99 Wh nominal at 1.0 M (10-60 m 16.3 m, success 0.56), 4.1 m at 1.2 M; seed 4
+#   0.245 m / 7.53 Wh nominal and 0.267 m at 10-60 m at 1.0 M, nominal success 0 at 1.2 M.
 VBSHover-v0:
   n_envs: 16
   n_timesteps: !!float 1.2e6
