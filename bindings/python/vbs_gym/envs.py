@@ -308,7 +308,7 @@ class VBSHoverEnv(_VBSEnv):
 
     ``params={"action": {"command_weight": w}}`` (w in [0.001, 1], default 1) smooths the
     command in effect in any mode, c = c + w (a - c) from 0 at a reset; entries 11-12 of the
-    observation are c. ``sac_mlp.yaml`` trains with w = 0.3.
+    observation are c. ``sac_mlp.yaml`` trains with w = 0.5.
 
     Values outside [-1, 1] are clipped; NaN or infinite values raise
     :class:`vbs_gym.ActionError`. A float32/float64 array or a list of numbers of shape
