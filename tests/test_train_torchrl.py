@@ -83,6 +83,44 @@ def test_normalised_actor_takes_the_raw_observation():
     env.close()
 
 
+def _normalise(norm, x):
+    from tensordict import TensorDict
+
+    td = TensorDict({"observation": x}, batch_size=[x.shape[0]])
+    return norm._step(td.clone(), td.clone())["observation"]
+
+
+def test_the_normaliser_is_torchrls_where_the_variance_is_positive():
+    """StableVecNorm changes nothing, to the bit, on data whose variance stays positive."""
+    from torchrl.envs import VecNormV2
+
+    g = torch.Generator().manual_seed(0)
+    plain = VecNormV2(in_keys=["observation"], reduce_batch_dims=True)
+    stable = trl.StableVecNorm(in_keys=["observation"], reduce_batch_dims=True)
+    for _ in range(50):
+        x = torch.randn(64, 14, generator=g) * torch.linspace(0.01, 10.0, 14) + 3.0
+        assert torch.equal(_normalise(stable, x), _normalise(plain, x))
+    assert torch.equal(stable.to_observation_norm().scale, plain.to_observation_norm().scale)
+
+
+def test_the_normaliser_survives_a_cancelled_variance():
+    """An entry at -1 in every environment: E[x^2] - E[x]^2 cancels, and one ulp below zero
+    (what float32 rounding left in a real run, seed 5) must give a finite scale of at least
+    eps, not NaN."""
+    stable = trl.StableVecNorm(in_keys=["observation"], reduce_batch_dims=True)
+    x = torch.full((64, 2), -1.0)
+    x[:, 1] = torch.linspace(-1.0, 1.0, 64)
+    _normalise(stable, x)
+    loc = torch.tensor(-0.99999, dtype=torch.float32)
+    stable._loc["observation"][0] = loc
+    stable._var["observation"][0] = torch.nextafter(loc * loc, torch.tensor(0.0))  # E[x^2] < E[x]^2
+    y = _normalise(stable, torch.full((64, 2), -1.0))
+    assert torch.isfinite(y).all()
+    assert torch.all(stable._var["observation"] >= stable._loc["observation"].pow(2))
+    scale = stable.to_observation_norm().scale
+    assert torch.isfinite(scale).all() and scale[0] >= stable.eps
+
+
 def test_no_normaliser_means_the_actor_itself():
     env = trl.make_env(4, {"max_episode_steps": 40}, 1.0, seed=0)
     assert trl.observation_norm(env) is None

@@ -14,7 +14,8 @@ Config keys beside the PPO hyperparameters:
 - ``env_kwargs``: keywords of ``gym.make_vec`` for the training environments;
 - ``reward_scale``: the ``RewardScaling`` factor;
 - ``normalize_obs``: a running observation normaliser (torchrl's ``VecNormV2``, per entry
-  over the batch, then clipped to +-10 as SB3's ``VecNormalize`` does); the saved policy
+  over the batch, with its variance kept from going negative (:class:`StableVecNorm`), then
+  clipped to +-10 as SB3's ``VecNormalize`` does); the saved policy
   carries the final statistics as a frozen first layer, so it takes the raw observation;
 - ``stagger``: start the environments at random points of an episode, as
   :mod:`vbs_gym.tools.train`'s ``stagger`` does for SB3 (:class:`StaggeredStart`);
@@ -65,6 +66,27 @@ from torchrl.objectives.value import GAE
 from .train import default_config, load_config, policy_env_kwargs, staggered_start
 
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
+
+
+class StableVecNorm(VecNormV2):
+    """torchrl's ``VecNormV2`` with a variance that cannot go negative.
+
+    ``VecNormV2`` keeps running means of x and x^2 in float32 and takes the variance as
+    E[x^2] - E[x]^2. For an entry that sits at +-1 in nearly every environment (the saturated
+    ``depth_error_fine`` of vehicles still far from their targets) the two cancel, the
+    difference can come out a little below zero, and its square root is NaN: every normalised
+    observation, and so every action, is then NaN (``torchrl_ppo_mlp.yaml`` with seed 5 stopped
+    on an ``ActionError`` after 115 k frames). After each update this keeps the running E[x^2]
+    at least E[x]^2, so the scale is at least ``eps``, as for an entry that has not varied. Where
+    the variance stays positive nothing changes, to the bit."""
+
+    def _stateful_update(self, data):
+        super()._stateful_update(data)
+        if self._var is None:  # pragma: no cover - not initialised yet
+            return
+        for key in self._var.keys(True, True):
+            second_moment = self._var.get(key)
+            torch.maximum(second_moment, self._loc.get(key).pow(2), out=second_moment)
 
 
 class _TrainingWrapper(gym.vector.VectorWrapper):
@@ -139,7 +161,7 @@ def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, n
     vec = FinalObservationInfo(vec)
     env = TransformedEnv(GymWrapper(vec), RewardScaling(loc=0.0, scale=reward_scale))
     if normalize_obs:
-        env.append_transform(VecNormV2(in_keys=["observation"], reduce_batch_dims=True))
+        env.append_transform(StableVecNorm(in_keys=["observation"], reduce_batch_dims=True))
         # As SB3's VecNormalize: an entry that has barely varied yet cannot blow up.
         env.append_transform(ClipTransform(in_keys=["observation"], low=-OBS_CLIP, high=OBS_CLIP))
     env.append_transform(StepCounter())
