@@ -81,9 +81,7 @@ class StableVecNorm(VecNormV2):
     the variance stays positive nothing changes, to the bit."""
 
     def _stateful_update(self, data):
-        super()._stateful_update(data)
-        if self._var is None:  # pragma: no cover - not initialised yet
-            return
+        super()._stateful_update(data)  # called after the statistics are initialised
         for key in self._var.keys(True, True):
             second_moment = self._var.get(key)
             torch.maximum(second_moment, self._loc.get(key).pow(2), out=second_moment)
