@@ -121,6 +121,31 @@ def test_the_normaliser_survives_a_cancelled_variance():
     assert torch.isfinite(scale).all() and scale[0] >= stable.eps
 
 
+def test_decay_one_averages_every_frame_seen():
+    """``normalize_obs_decay`` 1.0 gives the mean and variance over every frame seen (SB3's
+    VecNormalize), where torchrl's default 0.9999 per frame follows the last ~10 k frames."""
+    g = torch.Generator().manual_seed(1)
+    # 400 batches of 64 frames (25.6 k frames) whose mean drifts from 0 to 40.
+    batches = [torch.randn(64, 14, generator=g) * 2.0 + 0.1 * k for k in range(400)]
+    whole = trl.StableVecNorm(in_keys=["observation"], decay=1.0, reduce_batch_dims=True)
+    moving = trl.StableVecNorm(in_keys=["observation"], reduce_batch_dims=True)
+    for x in batches:
+        _normalise(whole, x)
+        _normalise(moving, x)
+    seen = torch.cat(batches).double()
+    norm = whole.to_observation_norm()
+    torch.testing.assert_close(norm.loc.double(), seen.mean(0), rtol=1e-4, atol=1e-4)
+    torch.testing.assert_close(norm.scale.double(), seen.std(0, correction=0), rtol=1e-3, atol=1e-3)
+    # The moving average follows the last ~10 k frames, well above the whole run's mean of 20.
+    assert torch.all(moving.to_observation_norm().loc.double() - seen.mean(0) > 5.0)
+
+
+@pytest.mark.parametrize("decay", [0.0, -0.5, 1.5, float("nan")])
+def test_normaliser_decay_out_of_range_is_refused(decay):
+    with pytest.raises(ValueError, match="normalize_obs_decay"):
+        trl.make_env(2, {"max_episode_steps": 40}, 1.0, seed=0, normalize_obs=True, normalize_obs_decay=decay)
+
+
 def test_no_normaliser_means_the_actor_itself():
     env = trl.make_env(4, {"max_episode_steps": 40}, 1.0, seed=0)
     assert trl.observation_norm(env) is None

@@ -17,6 +17,10 @@ Config keys beside the PPO hyperparameters:
   over the batch, with its variance kept from going negative (:class:`StableVecNorm`), then
   clipped to +-10 as SB3's ``VecNormalize`` does); the saved policy
   carries the final statistics as a frozen first layer, so it takes the raw observation;
+- ``normalize_obs_decay``: the normaliser's ``decay``. torchrl's default, 0.9999 per frame, is
+  a moving average over the last ~10 k frames (with 64 environments, 156 steps of the batch):
+  the statistics follow the current collection. 1.0 averages over every frame seen, as SB3's
+  ``VecNormalize`` does, so the policy's input scale settles as training goes on;
 - ``stagger``: start the environments at random points of an episode, as
   :mod:`vbs_gym.tools.train`'s ``stagger`` does for SB3 (:class:`StaggeredStart`);
 - ``learning_rate``: a number, or ``lin_<x>`` for rl-zoo3's linear decay from x to 0;
@@ -25,8 +29,8 @@ Config keys beside the PPO hyperparameters:
 - ``critic_loss``: ``ClipPPOLoss``'s ``loss_critic_type`` (``"smooth_l1"``, the default, or
   ``"l2"``, SB3's).
 
-The last six are off by default (the packaged ``torchrl_ppo.yaml``), and
-``torchrl_ppo_mlp.yaml`` sets them all. The policy is a TanhNormal ``ProbabilisticActor`` over
+The keys after ``reward_scale`` are off by default (the packaged ``torchrl_ppo.yaml``;
+``normalize_obs_decay`` is then torchrl's 0.9999), and ``torchrl_ppo_mlp.yaml`` sets them all. The policy is a TanhNormal ``ProbabilisticActor`` over
 an MLP, the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
 ``GAE`` computes advantages, ``ClipPPOLoss`` is minimised over minibatches drawn without
 replacement from a ``LazyTensorStorage`` replay buffer.
@@ -149,7 +153,7 @@ class FinalObservationInfo(_TrainingWrapper):
 
 
 def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, normalize_obs: bool = False,
-             stagger: bool = False):
+             normalize_obs_decay: float = 0.9999, stagger: bool = False):
     kw = dict(env_kwargs)
     if isinstance(kw.get("target_depth"), list):
         kw["target_depth"] = tuple(kw["target_depth"])
@@ -159,7 +163,9 @@ def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, n
     vec = FinalObservationInfo(vec)
     env = TransformedEnv(GymWrapper(vec), RewardScaling(loc=0.0, scale=reward_scale))
     if normalize_obs:
-        env.append_transform(StableVecNorm(in_keys=["observation"], reduce_batch_dims=True))
+        if not 0.0 < normalize_obs_decay <= 1.0:
+            raise ValueError(f"normalize_obs_decay must be in (0, 1], got {normalize_obs_decay}")
+        env.append_transform(StableVecNorm(in_keys=["observation"], decay=normalize_obs_decay, reduce_batch_dims=True))
         # As SB3's VecNormalize: an entry that has barely varied yet cannot blow up.
         env.append_transform(ClipTransform(in_keys=["observation"], low=-OBS_CLIP, high=OBS_CLIP))
     env.append_transform(StepCounter())
@@ -286,7 +292,9 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     env_kwargs = dict(hp.get("env_kwargs") or {})
     policy_env = policy_env_kwargs(env_kwargs)
     env = make_env(n, env_kwargs, float(hp.get("reward_scale", 1.0)), seed,
-                   normalize_obs=bool(hp.get("normalize_obs", False)), stagger=bool(hp.get("stagger", False)))
+                   normalize_obs=bool(hp.get("normalize_obs", False)),
+                   normalize_obs_decay=float(hp.get("normalize_obs_decay", 0.9999)),
+                   stagger=bool(hp.get("stagger", False)))
     actor_net, actor, critic = make_modules(env, hp.get("hidden", [64, 64]), log_std_init=hp.get("log_std_init"),
                                             ortho_init=bool(hp.get("ortho_init", False)))
     actor(env.reset())  # initialise lazy shapes
