@@ -2,9 +2,10 @@
 # a plain MLP actor and critic (no feature extractor, no LQR structure), with the environment
 # settings of ppo_mlp.yaml: heave/trim ballast set-points through the cubic map. The trainer keys
 # (vbs_gym.tools.train_torchrl) make it the recipe SB3's PPO runs: a running observation
-# normaliser, staggered starts, a linearly decaying learning rate, the squared-error critic loss,
-# a state-independent exploration scale and SB3's orthogonal initialisation. Without them this
-# trainer did not learn through the cubic map in 7 M frames (docs/agents.md, "Per seed").
+# normaliser averaged over every frame seen, staggered starts, a linearly decaying learning
+# rate, the squared-error critic loss, a state-independent exploration scale and SB3's
+# orthogonal initialisation. Without them this trainer did not learn through the cubic map in
+# 7 M frames (docs/agents.md, "Per seed").
 VBSHover-v0:
   n_envs: 64
   n_timesteps: !!float 7e6   # 27 minutes with its evaluations, two runs at a time on the 2-core machine
@@ -21,6 +22,10 @@ VBSHover-v0:
   reward_scale: 0.01         # RewardScaling(loc=0, scale): hover steps ~1e-3, a crash ~63
   hidden: [64, 64]
   normalize_obs: true
+  # The average over the whole run, as SB3's VecNormalize. torchrl's default decay (0.9999 per
+  # frame) follows the last ~10 k frames, and with it three seeds of five lost the target or
+  # never held it (agents/curves/trials/torchrl_ppo_mlp_decay9999/, docs/agents.md).
+  normalize_obs_decay: 1.0
   stagger: true
   critic_loss: l2
   log_std_init: -1.0

@@ -1,5 +1,6 @@
-# Trial (issue 17): torchrl_ppo_mlp.yaml with the observation normaliser averaging over every frame
-# seen (normalize_obs_decay 1.0, as SB3's VecNormalize) instead of torchrl's moving average over ~10 k frames.
+# Trial (issue 17): torchrl_ppo_mlp.yaml as it was before normalize_obs_decay 1.0: the observation
+# normaliser with torchrl's default decay (0.9999 per frame, the last ~10 k frames). Seeds 1-3 ran
+# on an AVX-512 host, seeds 4 and 5 on an AVX2 host; the shipped torchrl_ppo_mlp.pt is seed 1's.
 # PPO with torchrl on VBSHover-v0 (GymWrapper over the native vector env, same-step autoreset),
 # a plain MLP actor and critic (no feature extractor, no LQR structure), with the environment
 # settings of ppo_mlp.yaml: heave/trim ballast set-points through the cubic map. The trainer keys
@@ -23,7 +24,6 @@ VBSHover-v0:
   reward_scale: 0.01         # RewardScaling(loc=0, scale): hover steps ~1e-3, a crash ~63
   hidden: [64, 64]
   normalize_obs: true
-  normalize_obs_decay: 1.0  # the trial: the average over every frame seen, as SB3's VecNormalize
   stagger: true
   critic_loss: l2
   log_std_init: -1.0
