@@ -30,8 +30,8 @@ Config keys beside the PPO hyperparameters:
   ``"l2"``, SB3's).
 
 The keys after ``reward_scale`` are off by default (the packaged ``torchrl_ppo.yaml``;
-``normalize_obs_decay`` is then torchrl's 0.9999), and ``torchrl_ppo_mlp.yaml`` sets them all. The policy is a TanhNormal ``ProbabilisticActor`` over
-an MLP, the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
+``normalize_obs_decay`` is then torchrl's 0.9999), and ``torchrl_ppo_mlp.yaml`` sets them all.
+The policy is a TanhNormal ``ProbabilisticActor`` over an MLP, the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
 ``GAE`` computes advantages, ``ClipPPOLoss`` is minimised over minibatches drawn without
 replacement from a ``LazyTensorStorage`` replay buffer.
 
@@ -70,6 +70,7 @@ from torchrl.objectives.value import GAE
 from .train import default_config, load_config, policy_env_kwargs, staggered_start
 
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
+DEFAULT_NORM_DECAY = 0.9999  # torchrl VecNormV2's own default: a moving average over ~10 k frames
 
 
 class StableVecNorm(VecNormV2):
@@ -153,7 +154,9 @@ class FinalObservationInfo(_TrainingWrapper):
 
 
 def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, normalize_obs: bool = False,
-             normalize_obs_decay: float = 0.9999, stagger: bool = False):
+             normalize_obs_decay: float = DEFAULT_NORM_DECAY, stagger: bool = False):
+    if normalize_obs and not 0.0 < normalize_obs_decay <= 1.0:  # before anything is built
+        raise ValueError(f"normalize_obs_decay must be in (0, 1], got {normalize_obs_decay}")
     kw = dict(env_kwargs)
     if isinstance(kw.get("target_depth"), list):
         kw["target_depth"] = tuple(kw["target_depth"])
@@ -163,9 +166,8 @@ def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, n
     vec = FinalObservationInfo(vec)
     env = TransformedEnv(GymWrapper(vec), RewardScaling(loc=0.0, scale=reward_scale))
     if normalize_obs:
-        if not 0.0 < normalize_obs_decay <= 1.0:
-            raise ValueError(f"normalize_obs_decay must be in (0, 1], got {normalize_obs_decay}")
-        env.append_transform(StableVecNorm(in_keys=["observation"], decay=normalize_obs_decay, reduce_batch_dims=True))
+        env.append_transform(StableVecNorm(in_keys=["observation"], decay=normalize_obs_decay,
+                                           reduce_batch_dims=True))
         # As SB3's VecNormalize: an entry that has barely varied yet cannot blow up.
         env.append_transform(ClipTransform(in_keys=["observation"], low=-OBS_CLIP, high=OBS_CLIP))
     env.append_transform(StepCounter())
@@ -293,7 +295,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     policy_env = policy_env_kwargs(env_kwargs)
     env = make_env(n, env_kwargs, float(hp.get("reward_scale", 1.0)), seed,
                    normalize_obs=bool(hp.get("normalize_obs", False)),
-                   normalize_obs_decay=float(hp.get("normalize_obs_decay", 0.9999)),
+                   normalize_obs_decay=float(hp.get("normalize_obs_decay", DEFAULT_NORM_DECAY)),
                    stagger=bool(hp.get("stagger", False)))
     actor_net, actor, critic = make_modules(env, hp.get("hidden", [64, 64]), log_std_init=hp.get("log_std_init"),
                                             ortho_init=bool(hp.get("ortho_init", False)))
