@@ -210,3 +210,47 @@ def test_final_observation_info_passes_only_what_training_reads(monkeypatch):
                 ("next", "truncated"), ("action",)]:
         torch.testing.assert_close(filtered[key], full[key], rtol=0, atol=0)
     assert bool(filtered["next", "truncated"].any())  # episodes did end inside the rollout
+
+
+def test_sb3_gaussian_samples_unclipped_and_the_env_clips_them():
+    """action_distribution "normal" (SB3's PPO): the rollout keeps the raw Gaussian sample and
+    its log-probability, the environment acts on the sample clipped to [-1, 1] (the command in
+    effect, observation entries 11-12, never leaves it), and the TanhNormal never leaves [-1, 1]."""
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    torch.manual_seed(0)
+    env = trl.make_env(4, {"action_mode": "heave_trim", "max_episode_steps": 40}, 1.0, seed=0)
+    for name, escapes in (("normal", True), ("tanh_normal", False)):
+        _, actor, _ = trl.make_modules(env, [16, 16], log_std_init=1.0, ortho_init=True, action_distribution=name)
+        with set_exploration_type(ExplorationType.RANDOM):
+            td = env.rollout(30, actor, break_when_any_done=False)
+        action = td["action"]
+        assert bool((action.abs() > 1.0).any()) == escapes, name
+        if name == "normal":  # (the TanhNormal's, recomputed from a saturated sample, is not exact)
+            torch.testing.assert_close(actor.get_dist(td).log_prob(action), td["action_log_prob"])
+        command = td["next", "observation"][..., 11:13]
+        torch.testing.assert_close(command, action.clamp(-1.0, 1.0))
+    env.close()
+
+
+def test_deterministic_action_is_the_distributions_own():
+    """tanh(loc) for the TanhNormal, clip(loc, -1, 1) for SB3's Gaussian."""
+    from tensordict import TensorDict
+
+    loc = torch.tensor([[-3.0, -0.5], [0.2, 2.5]])
+
+    class LocScale(torch.nn.Module):
+        def forward(self, x):
+            return x, torch.ones_like(x)
+
+    td = lambda: TensorDict({"observation": loc.clone()}, batch_size=[2])  # noqa: E731
+    torch.testing.assert_close(trl.deterministic_policy(LocScale(), "normal")(td())["action"], loc.clamp(-1, 1))
+    torch.testing.assert_close(trl.deterministic_policy(LocScale(), "tanh_normal")(td())["action"], loc.tanh())
+    torch.testing.assert_close(trl.deterministic_policy(LocScale())(td())["action"], loc.tanh())
+
+
+def test_unknown_action_distribution_is_refused():
+    env = trl.make_env(2, {"max_episode_steps": 40}, 1.0, seed=0)
+    with pytest.raises(ValueError, match="action_distribution"):
+        trl.make_modules(env, [8], action_distribution="beta")
+    env.close()

@@ -27,7 +27,11 @@ Config keys beside the PPO hyperparameters:
 - ``log_std_init``, ``ortho_init``: SB3's actor (a state-independent scale, orthogonal
   initialisation), see :func:`make_modules`;
 - ``critic_loss``: ``ClipPPOLoss``'s ``loss_critic_type`` (``"smooth_l1"``, the default, or
-  ``"l2"``, SB3's).
+  ``"l2"``, SB3's);
+- ``action_distribution``: ``"tanh_normal"`` (the default, torchrl's tutorial: a Gaussian
+  squashed by tanh, the deterministic action tanh(loc)) or ``"normal"`` (SB3's PPO: an
+  unsquashed Gaussian whose samples the environment clips to [-1, 1], the log-probability
+  taken on the sample; the deterministic action clip(loc, -1, 1)).
 
 The keys after ``reward_scale`` are off by default (the packaged ``torchrl_ppo.yaml``;
 ``normalize_obs_decay`` is then torchrl's 0.9999), and ``torchrl_ppo_mlp.yaml`` sets them all.
@@ -63,7 +67,7 @@ except ImportError:  # pragma: no cover - older torchrl
     from torchrl.collectors import SyncDataCollector as Collector
 from torchrl.data import LazyTensorStorage, ReplayBuffer, SamplerWithoutReplacement
 from torchrl.envs import ClipTransform, GymWrapper, RewardScaling, StepCounter, TransformedEnv, VecNormV2
-from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
+from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
@@ -71,6 +75,19 @@ from .train import default_config, load_config, policy_env_kwargs, staggered_sta
 
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 DEFAULT_NORM_DECAY = 0.9999  # torchrl VecNormV2's own default: a moving average over ~10 k frames
+# action_distribution -> (distribution class, its keywords, the deterministic action's squash)
+ACTION_DISTRIBUTIONS = {
+    "tanh_normal": (TanhNormal, {"low": -1.0, "high": 1.0}, nn.Tanh),
+    # SB3's: no squash in the distribution; the env clips the sample (VBSHover's action handling
+    # clips every finite action to [-1, 1]), and the deterministic action is the clipped mean.
+    "normal": (IndependentNormal, {}, lambda: nn.Hardtanh(-1.0, 1.0)),
+}
+
+
+def _action_distribution(name: str) -> str:
+    if name not in ACTION_DISTRIBUTIONS:
+        raise ValueError(f"action_distribution must be one of {sorted(ACTION_DISTRIBUTIONS)}, got {name!r}")
+    return name
 
 
 class StableVecNorm(VecNormV2):
@@ -198,8 +215,10 @@ def normalised_actor(actor_net: nn.Module, loc: torch.Tensor, scale: torch.Tenso
     return nn.Sequential(affine, nn.Hardtanh(-OBS_CLIP, OBS_CLIP), copy.deepcopy(actor_net))
 
 
-def make_modules(env, hidden, *, log_std_init: float | None = None, ortho_init: bool = False):
-    """TanhNormal actor and value critic, MLPs with tanh. By default the actor's last layer
+def make_modules(env, hidden, *, log_std_init: float | None = None, ortho_init: bool = False,
+                 action_distribution: str = "tanh_normal"):
+    """Actor (TanhNormal, or with ``action_distribution="normal"`` SB3's unsquashed Gaussian)
+    and value critic, MLPs with tanh. By default the actor's last layer
     gives loc and a state-dependent scale (torchrl's tutorial). With ``log_std_init`` the
     scale is one learned parameter per action entry, exp(log_std_init) at the start (SB3's
     PPO); with ``ortho_init`` the layers start orthogonal with SB3's gains (sqrt 2 hidden,
@@ -218,13 +237,14 @@ def make_modules(env, hidden, *, log_std_init: float | None = None, ortho_init: 
     if ortho_init:
         _orthogonal(mlp, 0.01)
         _orthogonal(critic_mlp, 1.0)
+    dist_class, dist_kwargs, _ = ACTION_DISTRIBUTIONS[_action_distribution(action_distribution)]
     actor_module = TensorDictModule(actor_net, in_keys=["observation"], out_keys=["loc", "scale"])
     actor = ProbabilisticActor(
         actor_module,
         spec=env.action_spec,
         in_keys=["loc", "scale"],
-        distribution_class=TanhNormal,
-        distribution_kwargs={"low": -1.0, "high": 1.0},
+        distribution_class=dist_class,
+        distribution_kwargs=dict(dist_kwargs),
         return_log_prob=True,
     )
     critic = ValueOperator(critic_mlp, in_keys=["observation"])
@@ -240,19 +260,21 @@ def _orthogonal(mlp: nn.Module, out_gain: float) -> None:
         nn.init.zeros_(layer.bias)
 
 
-def deterministic_policy(actor_net: nn.Module) -> TensorDictSequential:
-    """observation -> action = tanh(loc): the TanhNormal's deterministic action, as a module of
-    library classes only (so ``torch.load`` needs no code from this script)."""
+def deterministic_policy(actor_net: nn.Module, action_distribution: str = "tanh_normal") -> TensorDictSequential:
+    """observation -> the distribution's deterministic action: tanh(loc) for the TanhNormal,
+    clip(loc, -1, 1) for SB3's Gaussian; a module of library classes only (so ``torch.load``
+    needs no code from this script)."""
+    squash = ACTION_DISTRIBUTIONS[_action_distribution(action_distribution)][2]
     return TensorDictSequential(
         TensorDictModule(actor_net, in_keys=["observation"], out_keys=["loc", "scale"]),
-        TensorDictModule(nn.Tanh(), in_keys=["loc"], out_keys=["action"]),
+        TensorDictModule(squash(), in_keys=["loc"], out_keys=["action"]),
     )
 
 
-def evaluate_policy(actor_net, scenarios, episodes, env_kwargs=None):
+def evaluate_policy(actor_net, scenarios, episodes, env_kwargs=None, action_distribution="tanh_normal"):
     from ..evaluation import evaluate
 
-    pol = deterministic_policy(actor_net)
+    pol = deterministic_policy(actor_net, action_distribution)
 
     def act(obs):
         from tensordict import TensorDict
@@ -291,6 +313,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     fpb = max(n, fpb - fpb % n)  # whole steps of the batch
     total = max(fpb, total)
     os.makedirs(out, exist_ok=True)
+    distribution = _action_distribution(str(hp.get("action_distribution", "tanh_normal")))
     env_kwargs = dict(hp.get("env_kwargs") or {})
     policy_env = policy_env_kwargs(env_kwargs)
     env = make_env(n, env_kwargs, float(hp.get("reward_scale", 1.0)), seed,
@@ -298,7 +321,8 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
                    normalize_obs_decay=float(hp.get("normalize_obs_decay", DEFAULT_NORM_DECAY)),
                    stagger=bool(hp.get("stagger", False)))
     actor_net, actor, critic = make_modules(env, hp.get("hidden", [64, 64]), log_std_init=hp.get("log_std_init"),
-                                            ortho_init=bool(hp.get("ortho_init", False)))
+                                            ortho_init=bool(hp.get("ortho_init", False)),
+                                            action_distribution=distribution)
     actor(env.reset())  # initialise lazy shapes
     critic(env.reset())
 
@@ -359,7 +383,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
                 loss = losses["loss_objective"] + losses["loss_critic"] + losses.get("loss_entropy", torch.zeros(()))
                 optim.zero_grad()
                 loss.backward()
-                torch.nn.utils.clip_grad_norm_(loss_module.parameters(), grad_clip)
+                grad_norm = torch.nn.utils.clip_grad_norm_(loss_module.parameters(), grad_clip)
                 optim.step()
         collector.update_policy_weights_()
         reward = float(data["next", "reward"].mean())
@@ -367,13 +391,14 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
             writer.add_scalar("train/reward", reward, frames)
             writer.add_scalar("train/loss_objective", float(losses["loss_objective"].detach()), frames)
             writer.add_scalar("train/loss_critic", float(losses["loss_critic"].detach()), frames)
+            writer.add_scalar("train/grad_norm", float(grad_norm), frames)  # the last update's, before the clip
         if bar is not None:
             bar.update(data.numel())
             bar.set_postfix(reward=f"{reward:.3f}")
         if ef and frames >= next_eval:
             next_eval += ef
             res = evaluate_policy(raw_observation_actor(actor_net, env), hp.get("eval_scenarios") or ["nominal"],
-                                  int(hp.get("eval_episodes", 8)), policy_env)
+                                  int(hp.get("eval_episodes", 8)), policy_env, distribution)
             line = {"timesteps": frames, "wall_s": round(time.perf_counter() - t0, 1)}
             for r in res.rows:
                 for m in ("depth_rmse_m", "energy_wh", "success_rate", "mean_return"):
@@ -390,7 +415,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     if writer is not None:
         writer.close()
     policy_path = os.path.join(out, "policy.pt")
-    policy = deterministic_policy(raw_observation_actor(actor_net, env))
+    policy = deterministic_policy(raw_observation_actor(actor_net, env), distribution)
     # What the policy needs of the environments (its action mode), for `vbs-gym eval`.
     policy.vbs_env_kwargs = policy_env
     torch.save(policy, policy_path)
