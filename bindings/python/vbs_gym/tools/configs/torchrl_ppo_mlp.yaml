@@ -3,12 +3,13 @@
 # settings of ppo_mlp.yaml: heave/trim ballast set-points through the cubic map. The trainer keys
 # (vbs_gym.tools.train_torchrl) make it the recipe SB3's PPO runs: a running observation
 # normaliser averaged over every frame seen, staggered starts, a linearly decaying learning
-# rate, the squared-error critic loss, a state-independent exploration scale and SB3's
-# orthogonal initialisation. Without them this trainer did not learn through the cubic map in
-# 7 M frames (docs/agents.md, "Per seed").
+# rate, the squared-error critic loss, a state-independent exploration scale, SB3's
+# orthogonal initialisation and SB3's unsquashed Gaussian. Without the normaliser, the schedule,
+# the loss and SB3's initialisation this trainer did not learn through the cubic map in 7 M
+# frames (docs/agents.md, "Per seed").
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 7e6   # 27 minutes with its evaluations, two runs at a time on the 2-core machine
+  n_timesteps: !!float 7e6   # 23-25 minutes with its evaluations, two runs at a time on the 2-core machine
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5
@@ -28,6 +29,10 @@ VBSHover-v0:
   normalize_obs_decay: 1.0
   stagger: true
   critic_loss: l2
+  # SB3's Gaussian: the env clips the sample, the deterministic action is clip(loc). With
+  # torchrl's TanhNormal one seed of six did not hold the 10-60 m targets and the others were
+  # 0.41-0.86 m off there (agents/curves/trials/torchrl_ppo_mlp_tanh/, docs/agents.md).
+  action_distribution: normal
   log_std_init: -1.0
   ortho_init: true
   env_kwargs:
