@@ -75,6 +75,7 @@ from .train import default_config, load_config, policy_env_kwargs, staggered_sta
 
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 DEFAULT_NORM_DECAY = 0.9999  # torchrl VecNormV2's own default: a moving average over ~10 k frames
+DEFAULT_ACTION_DISTRIBUTION = "tanh_normal"  # torchrl's tutorial actor
 # action_distribution -> (distribution class, its keywords, the deterministic action's squash)
 ACTION_DISTRIBUTIONS = {
     "tanh_normal": (TanhNormal, {"low": -1.0, "high": 1.0}, nn.Tanh),
@@ -216,7 +217,7 @@ def normalised_actor(actor_net: nn.Module, loc: torch.Tensor, scale: torch.Tenso
 
 
 def make_modules(env, hidden, *, log_std_init: float | None = None, ortho_init: bool = False,
-                 action_distribution: str = "tanh_normal"):
+                 action_distribution: str = DEFAULT_ACTION_DISTRIBUTION):
     """Actor (TanhNormal, or with ``action_distribution="normal"`` SB3's unsquashed Gaussian)
     and value critic, MLPs with tanh. By default the actor's last layer
     gives loc and a state-dependent scale (torchrl's tutorial). With ``log_std_init`` the
@@ -260,7 +261,8 @@ def _orthogonal(mlp: nn.Module, out_gain: float) -> None:
         nn.init.zeros_(layer.bias)
 
 
-def deterministic_policy(actor_net: nn.Module, action_distribution: str = "tanh_normal") -> TensorDictSequential:
+def deterministic_policy(actor_net: nn.Module,
+                         action_distribution: str = DEFAULT_ACTION_DISTRIBUTION) -> TensorDictSequential:
     """observation -> the distribution's deterministic action: tanh(loc) for the TanhNormal,
     clip(loc, -1, 1) for SB3's Gaussian; a module of library classes only (so ``torch.load``
     needs no code from this script)."""
@@ -271,7 +273,7 @@ def deterministic_policy(actor_net: nn.Module, action_distribution: str = "tanh_
     )
 
 
-def evaluate_policy(actor_net, scenarios, episodes, env_kwargs=None, action_distribution="tanh_normal"):
+def evaluate_policy(actor_net, scenarios, episodes, env_kwargs=None, action_distribution=DEFAULT_ACTION_DISTRIBUTION):
     from ..evaluation import evaluate
 
     pol = deterministic_policy(actor_net, action_distribution)
@@ -312,8 +314,8 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     fpb = min(fpb, max(total, n))
     fpb = max(n, fpb - fpb % n)  # whole steps of the batch
     total = max(fpb, total)
+    distribution = _action_distribution(str(hp.get("action_distribution", DEFAULT_ACTION_DISTRIBUTION)))
     os.makedirs(out, exist_ok=True)
-    distribution = _action_distribution(str(hp.get("action_distribution", "tanh_normal")))
     env_kwargs = dict(hp.get("env_kwargs") or {})
     policy_env = policy_env_kwargs(env_kwargs)
     env = make_env(n, env_kwargs, float(hp.get("reward_scale", 1.0)), seed,
