@@ -92,9 +92,17 @@ def test_train_torchrl_script(tmp_path, config, env_kwargs):
     """agents/train_torchrl.py: a few thousand frames; the saved deterministic module loads and
     `vbs_gym.evaluate` runs it."""
     pytest.importorskip("torchrl")
+    import yaml
+
     out = tmp_path / "trl"
+    # The config as shipped, but with two collections of 2048 frames, so that two evaluations
+    # fall inside the run.
+    hp = yaml.safe_load((AGENTS / "configs" / config).read_text())
+    for section in hp.values():
+        section.update(frames_per_batch=2048, minibatch_size=512)
+    (tmp_path / config).write_text(yaml.safe_dump(hp))
     _run([
-        sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(AGENTS / "configs" / config),
+        sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(tmp_path / config),
         "--timesteps", "4096", "--n-envs", "16", "--out", str(out), "--eval-freq", "2048" if env_kwargs else "0",
     ])
     import torch
@@ -105,6 +113,18 @@ def test_train_torchrl_script(tmp_path, config, env_kwargs):
     if env_kwargs:
         lines = [json.loads(s) for s in (out / "eval.jsonl").read_text().splitlines()]
         assert lines and "targets_10_60/success_rate" in lines[0]
+        # Each evaluation leaves the policy it evaluated; the last one is the final policy.
+        snapshots = sorted((out / "policies").iterdir(), key=lambda p: int(p.stem.split("_")[1]))
+        assert [p.name for p in snapshots] == [f"policy_{line['timesteps']}.pt" for line in lines]
+        from tensordict import TensorDict
+
+        obs = torch.randn(8, 14)  # the default observation's 14 entries
+        last = torch.load(snapshots[-1], map_location="cpu", weights_only=False)
+        first = torch.load(snapshots[0], map_location="cpu", weights_only=False)
+        act = lambda m: m(TensorDict({"observation": obs}, batch_size=[8]))["action"]  # noqa: E731
+        torch.testing.assert_close(act(last), act(module), rtol=0, atol=0)
+        assert not torch.equal(act(first), act(module))  # a copy, not the module training went on changing
+        assert last.vbs_env_kwargs == env_kwargs
     import vbs_gym
 
     res = vbs_gym.evaluate([str(out / "policy.pt")], ["nominal"], episodes=2, max_episode_steps=50)

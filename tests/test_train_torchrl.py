@@ -254,3 +254,55 @@ def test_unknown_action_distribution_is_refused():
     with pytest.raises(ValueError, match="action_distribution"):
         trl.make_modules(env, [8], action_distribution="beta")
     env.close()
+
+
+def test_minibatch_advantage_normalization_standardises_each_minibatch():
+    """advantage_normalization "minibatch" (SB3's PPO): GAE leaves the advantages as they are and
+    the loss standardises those of the minibatch it is given, so an affine change of them leaves
+    the loss unchanged; "batch" (the default) standardises in GAE, over the whole collection, and
+    the loss takes the advantages as given."""
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    torch.manual_seed(0)
+    env = trl.make_env(4, {"action_mode": "heave_trim", "max_episode_steps": 40}, 0.01, seed=0)
+    _, actor, critic = trl.make_modules(env, [16, 16], log_std_init=-1.0, ortho_init=True, action_distribution="normal")
+    with set_exploration_type(ExplorationType.RANDOM), torch.no_grad():  # as the collector does
+        data = env.rollout(30, actor, break_when_any_done=False)
+    env.close()
+    hp = {"gamma": 0.99, "gae_lambda": 0.95, "critic_loss": "l2"}
+    objective = {}
+    for name in ("batch", "minibatch"):
+        gae, loss = trl.make_loss(actor, critic, {**hp, "advantage_normalization": name})
+        td = data.clone()
+        with torch.no_grad():
+            gae(td)
+        adv = td["advantage"]
+        if name == "batch":
+            assert abs(float(adv.mean())) < 1e-5 and abs(float(adv.std()) - 1.0) < 1e-3
+        else:
+            assert abs(float(adv.std()) - 1.0) > 1e-2  # not standardised by GAE
+        batch = td.reshape(-1)[:64]
+        scaled = batch.clone()
+        scaled["advantage"] = 7.0 * batch["advantage"] + 3.0
+        with torch.no_grad():
+            objective[name] = (float(loss(batch)["loss_objective"]), float(loss(scaled)["loss_objective"]))
+    plain, affine = objective["minibatch"]
+    assert plain == pytest.approx(affine, rel=1e-5, abs=1e-7)
+    plain, affine = objective["batch"]
+    assert abs(plain - affine) > 1e-3
+
+
+@pytest.mark.parametrize("key,value,match", [
+    ("advantage_normalization", "episode", "advantage_normalization"),
+    ("adam_eps", 0.0, "adam_eps"),
+    ("adam_eps", -1e-5, "adam_eps"),
+])
+def test_bad_trainer_keys_are_refused_before_anything_is_written(tmp_path, key, value, match):
+    import yaml
+
+    cfg = tmp_path / "config.yaml"
+    cfg.write_text(yaml.safe_dump({"VBSHover-v0": {"n_envs": 2, "gamma": 0.99, "gae_lambda": 0.95, key: value}}))
+    out = tmp_path / "out"
+    with pytest.raises(ValueError, match=match):
+        trl.train(str(cfg), timesteps=64, out=str(out))
+    assert not out.exists()

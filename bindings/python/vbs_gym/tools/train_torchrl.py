@@ -31,7 +31,11 @@ Config keys beside the PPO hyperparameters:
 - ``action_distribution``: ``"tanh_normal"`` (the default, torchrl's tutorial: a Gaussian
   squashed by tanh, the deterministic action tanh(loc)) or ``"normal"`` (SB3's PPO: an
   unsquashed Gaussian whose samples the environment clips to [-1, 1], the log-probability
-  taken on the sample; the deterministic action clip(loc, -1, 1)).
+  taken on the sample; the deterministic action clip(loc, -1, 1));
+- ``advantage_normalization``: ``"batch"`` (the default: ``GAE(average_gae=True)`` standardises
+  the advantages over the whole collection) or ``"minibatch"`` (SB3's PPO: ``ClipPPOLoss``
+  standardises them over each minibatch it is given);
+- ``adam_eps``: Adam's ``eps`` (torch's default 1e-8; SB3's policies use 1e-5).
 
 The keys after ``reward_scale`` are off by default (the packaged ``torchrl_ppo.yaml``;
 ``normalize_obs_decay`` is then torchrl's 0.9999), and ``torchrl_ppo_mlp.yaml`` sets them all.
@@ -42,7 +46,9 @@ replacement from a ``LazyTensorStorage`` replay buffer.
 Writes OUT/policy.pt: a deterministic ``TensorDictSequential`` (raw observation -> the frozen
 normaliser, if any -> tanh(loc) = action), saved with ``torch.save``, which ``vbs-gym eval --policy OUT/policy.pt`` runs;
 OUT/checkpoint.pt (actor, critic and optimiser state dicts), OUT/eval.jsonl, OUT/run.json,
-and TensorBoard scalars in OUT/tb.
+and TensorBoard scalars in OUT/tb. At each evaluation it also writes the policy evaluated, as
+OUT/policies/policy_<frames>.pt (the same format as policy.pt), so that a point of the curve
+can be shipped or evaluated again.
 
 This module imports torch, torchrl and tensordict (the ``torchrl`` extra) when it is imported;
 nothing else imports it.
@@ -76,6 +82,9 @@ from .train import default_config, load_config, policy_env_kwargs, staggered_sta
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 DEFAULT_NORM_DECAY = 0.9999  # torchrl VecNormV2's own default: a moving average over ~10 k frames
 DEFAULT_ACTION_DISTRIBUTION = "tanh_normal"  # torchrl's tutorial actor
+# advantage_normalization -> standardised by GAE over the collection, or by the loss per minibatch
+ADVANTAGE_NORMALIZATIONS = ("batch", "minibatch")
+DEFAULT_ADAM_EPS = 1e-8  # torch.optim.Adam's own default
 # action_distribution -> (distribution class, its keywords, the deterministic action's squash)
 ACTION_DISTRIBUTIONS = {
     "tanh_normal": (TanhNormal, {"low": -1.0, "high": 1.0}, nn.Tanh),
@@ -83,6 +92,12 @@ ACTION_DISTRIBUTIONS = {
     # clips every finite action to [-1, 1]), and the deterministic action is the clipped mean.
     "normal": (IndependentNormal, {}, lambda: nn.Hardtanh(-1.0, 1.0)),
 }
+
+
+def _advantage_normalization(name: str) -> str:
+    if name not in ADVANTAGE_NORMALIZATIONS:
+        raise ValueError(f"advantage_normalization must be one of {', '.join(ADVANTAGE_NORMALIZATIONS)}, got {name!r}")
+    return name
 
 
 def _action_distribution(name: str) -> str:
@@ -295,6 +310,38 @@ def raw_observation_actor(actor_net: nn.Module, env) -> nn.Module:
     return actor_net if norm is None else normalised_actor(actor_net, *norm)
 
 
+def make_loss(actor, critic, hp: dict) -> tuple[GAE, ClipPPOLoss]:
+    """The advantage estimator and PPO loss of the config ``hp``. With ``advantage_normalization:
+    minibatch`` the loss standardises the advantages of each minibatch (SB3's PPO); with
+    ``batch``, the default, ``GAE`` standardises them over the whole collection."""
+    per_minibatch = _advantage_normalization(str(hp.get("advantage_normalization", "batch"))) == "minibatch"
+    advantage = GAE(gamma=float(hp["gamma"]), lmbda=float(hp["gae_lambda"]), value_network=critic,
+                    average_gae=not per_minibatch)
+    loss_module = ClipPPOLoss(
+        actor_network=actor,
+        critic_network=critic,
+        clip_epsilon=float(hp.get("clip_epsilon", 0.2)),
+        entropy_bonus=float(hp.get("entropy_coeff", 0.0)) > 0,
+        entropy_coeff=float(hp.get("entropy_coeff", 0.0)),
+        critic_coeff=float(hp.get("critic_coeff", 0.5)),
+        loss_critic_type=str(hp.get("critic_loss", "smooth_l1")),
+        normalize_advantage=per_minibatch,
+    )
+    return advantage, loss_module
+
+
+def save_policy(actor_net: nn.Module, action_distribution: str, env_kwargs: dict, path: str) -> None:
+    """Save the deterministic policy of ``actor_net`` with ``torch.save``, as ``vbs-gym eval
+    --policy`` loads it; its ``vbs_env_kwargs`` are what it needs of the environments (its action
+    mode). The module is a copy: training goes on changing ``actor_net``."""
+    import copy
+
+    policy = deterministic_policy(copy.deepcopy(actor_net), action_distribution)
+    policy.vbs_env_kwargs = env_kwargs
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    torch.save(policy, path)
+
+
 def _learning_rate(value) -> tuple[float, bool]:
     """(initial rate, linear decay?) from a number or rl-zoo3's ``lin_<x>``."""
     if isinstance(value, str) and value.startswith("lin_"):
@@ -315,6 +362,10 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     fpb = max(n, fpb - fpb % n)  # whole steps of the batch
     total = max(fpb, total)
     distribution = _action_distribution(str(hp.get("action_distribution", DEFAULT_ACTION_DISTRIBUTION)))
+    _advantage_normalization(str(hp.get("advantage_normalization", "batch")))  # before anything is built
+    adam_eps = float(hp.get("adam_eps", DEFAULT_ADAM_EPS))
+    if not adam_eps > 0.0:
+        raise ValueError(f"adam_eps must be a positive number, got {hp.get('adam_eps')!r}")
     os.makedirs(out, exist_ok=True)
     env_kwargs = dict(hp.get("env_kwargs") or {})
     policy_env = policy_env_kwargs(env_kwargs)
@@ -328,18 +379,9 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     actor(env.reset())  # initialise lazy shapes
     critic(env.reset())
 
-    advantage = GAE(gamma=float(hp["gamma"]), lmbda=float(hp["gae_lambda"]), value_network=critic, average_gae=True)
-    loss_module = ClipPPOLoss(
-        actor_network=actor,
-        critic_network=critic,
-        clip_epsilon=float(hp.get("clip_epsilon", 0.2)),
-        entropy_bonus=float(hp.get("entropy_coeff", 0.0)) > 0,
-        entropy_coeff=float(hp.get("entropy_coeff", 0.0)),
-        critic_coeff=float(hp.get("critic_coeff", 0.5)),
-        loss_critic_type=str(hp.get("critic_loss", "smooth_l1")),
-    )
+    advantage, loss_module = make_loss(actor, critic, hp)
     lr, lr_decay = _learning_rate(hp.get("learning_rate", 3e-4))
-    optim = torch.optim.Adam(loss_module.parameters(), lr=lr)
+    optim = torch.optim.Adam(loss_module.parameters(), lr=lr, eps=adam_eps)
     ckw = {}
     try:  # torchrl 0.14 warns unless told whether to append the policy's transforms (none here)
         import inspect
@@ -399,8 +441,10 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
             bar.set_postfix(reward=f"{reward:.3f}")
         if ef and frames >= next_eval:
             next_eval += ef
-            res = evaluate_policy(raw_observation_actor(actor_net, env), hp.get("eval_scenarios") or ["nominal"],
+            evaluated = raw_observation_actor(actor_net, env)
+            res = evaluate_policy(evaluated, hp.get("eval_scenarios") or ["nominal"],
                                   int(hp.get("eval_episodes", 8)), policy_env, distribution)
+            save_policy(evaluated, distribution, policy_env, os.path.join(out, "policies", f"policy_{frames}.pt"))
             line = {"timesteps": frames, "wall_s": round(time.perf_counter() - t0, 1)}
             for r in res.rows:
                 for m in ("depth_rmse_m", "energy_wh", "success_rate", "mean_return"):
@@ -417,10 +461,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     if writer is not None:
         writer.close()
     policy_path = os.path.join(out, "policy.pt")
-    policy = deterministic_policy(raw_observation_actor(actor_net, env), distribution)
-    # What the policy needs of the environments (its action mode), for `vbs-gym eval`.
-    policy.vbs_env_kwargs = policy_env
-    torch.save(policy, policy_path)
+    save_policy(raw_observation_actor(actor_net, env), distribution, policy_env, policy_path)
     norm = observation_norm(env)
     torch.save({"actor": actor.state_dict(), "critic": critic.state_dict(), "optim": optim.state_dict(),
                 "observation_norm": None if norm is None else {"loc": norm[0], "scale": norm[1]}},
