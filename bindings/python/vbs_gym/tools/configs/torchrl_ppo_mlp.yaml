@@ -4,13 +4,12 @@
 # (vbs_gym.tools.train_torchrl) make it the recipe SB3's PPO runs: a running observation
 # normaliser averaged over every frame seen, staggered starts, a linearly decaying learning
 # rate, the squared-error critic loss, a state-independent exploration scale, SB3's
-# orthogonal initialisation, SB3's unsquashed Gaussian, and SB3's per-minibatch advantage
-# standardisation and Adam eps. Without the normaliser, the schedule,
+# orthogonal initialisation and SB3's unsquashed Gaussian. Without the normaliser, the schedule,
 # the loss and SB3's initialisation this trainer did not learn through the cubic map in 7 M
 # frames (docs/agents.md, "Per seed").
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 7e6   # 25-28 minutes with its evaluations, two runs at a time on the 2-core machine
+  n_timesteps: !!float 7e6   # 23-25 minutes with its evaluations, two runs at a time on the 2-core machine
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5
@@ -34,12 +33,10 @@ VBSHover-v0:
   # torchrl's TanhNormal one seed of six did not hold the 10-60 m targets and the others were
   # 0.41-0.86 m off there (agents/curves/trials/torchrl_ppo_mlp_tanh/, docs/agents.md).
   action_distribution: normal
-  # SB3's advantage standardisation, per 2048-frame minibatch, and SB3's Adam eps. With the
-  # whole 16 k-frame collection standardised at once and torch's eps 1e-8, eight seeds of eight
-  # held both scenarios but ended 0.245-0.579 m off at 10-60 m
-  # (agents/curves/trials/torchrl_ppo_mlp_batchadv/, docs/agents.md).
-  advantage_normalization: minibatch
-  adam_eps: 1.0e-5
+  # Left at the trainer's defaults: advantage_normalization (batch: over the whole collection)
+  # and adam_eps (1e-8). SB3's values (minibatch, 1e-5) were tried on the same eight seeds
+  # (agents/curves/trials/torchrl_ppo_mlp_minibatchadv/, docs/agents.md): closer at 10-60 m on
+  # five seeds, further on three, and one seed of eight no longer held the 10-60 m targets.
   log_std_init: -1.0
   ortho_init: true
   env_kwargs:
