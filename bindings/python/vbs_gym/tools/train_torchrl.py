@@ -39,7 +39,7 @@ Config keys beside the PPO hyperparameters:
 
 The keys after ``reward_scale`` are off by default (the packaged ``torchrl_ppo.yaml``;
 ``normalize_obs_decay`` is then torchrl's 0.9999), and ``torchrl_ppo_mlp.yaml`` sets them all.
-The policy is a TanhNormal ``ProbabilisticActor`` over an MLP, the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
+The policy is a ``ProbabilisticActor`` (TanhNormal or Normal) over an MLP, the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
 ``GAE`` computes advantages, ``ClipPPOLoss`` is minimised over minibatches drawn without
 replacement from a ``LazyTensorStorage`` replay buffer.
 
