@@ -44,7 +44,7 @@ The policy is a ``ProbabilisticActor`` (TanhNormal or Normal) over an MLP, the c
 replacement from a ``LazyTensorStorage`` replay buffer.
 
 Writes OUT/policy.pt: a deterministic ``TensorDictSequential`` (raw observation -> the frozen
-normaliser, if any -> tanh(loc) = action), saved with ``torch.save``, which ``vbs-gym eval --policy OUT/policy.pt`` runs;
+normaliser, if any -> the deterministic action, tanh(loc) or clip(loc)), saved with ``torch.save``, which ``vbs-gym eval --policy OUT/policy.pt`` runs;
 OUT/checkpoint.pt (actor, critic and optimiser state dicts), OUT/eval.jsonl, OUT/run.json,
 and TensorBoard scalars in OUT/tb. At each evaluation it also writes the policy evaluated, as
 OUT/policies/policy_<frames>.pt (the same format as policy.pt), so that a point of the curve
@@ -84,6 +84,7 @@ DEFAULT_NORM_DECAY = 0.9999  # torchrl VecNormV2's own default: a moving average
 DEFAULT_ACTION_DISTRIBUTION = "tanh_normal"  # torchrl's tutorial actor
 # advantage_normalization -> standardised by GAE over the collection, or by the loss per minibatch
 ADVANTAGE_NORMALIZATIONS = ("batch", "minibatch")
+DEFAULT_ADVANTAGE_NORMALIZATION = "batch"  # GAE(average_gae=True), torchrl's tutorial
 DEFAULT_ADAM_EPS = 1e-8  # torch.optim.Adam's own default
 # action_distribution -> (distribution class, its keywords, the deterministic action's squash)
 ACTION_DISTRIBUTIONS = {
@@ -314,7 +315,7 @@ def make_loss(actor, critic, hp: dict) -> tuple[GAE, ClipPPOLoss]:
     """The advantage estimator and PPO loss of the config ``hp``. With ``advantage_normalization:
     minibatch`` the loss standardises the advantages of each minibatch (SB3's PPO); with
     ``batch``, the default, ``GAE`` standardises them over the whole collection."""
-    per_minibatch = _advantage_normalization(str(hp.get("advantage_normalization", "batch"))) == "minibatch"
+    per_minibatch = _advantage_normalization(str(hp.get("advantage_normalization", DEFAULT_ADVANTAGE_NORMALIZATION))) == "minibatch"
     advantage = GAE(gamma=float(hp["gamma"]), lmbda=float(hp["gae_lambda"]), value_network=critic,
                     average_gae=not per_minibatch)
     loss_module = ClipPPOLoss(
@@ -362,7 +363,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
     fpb = max(n, fpb - fpb % n)  # whole steps of the batch
     total = max(fpb, total)
     distribution = _action_distribution(str(hp.get("action_distribution", DEFAULT_ACTION_DISTRIBUTION)))
-    _advantage_normalization(str(hp.get("advantage_normalization", "batch")))  # before anything is built
+    _advantage_normalization(str(hp.get("advantage_normalization", DEFAULT_ADVANTAGE_NORMALIZATION)))  # before anything is built
     adam_eps = float(hp.get("adam_eps", DEFAULT_ADAM_EPS))
     if not adam_eps > 0.0:
         raise ValueError(f"adam_eps must be a positive number, got {hp.get('adam_eps')!r}")
