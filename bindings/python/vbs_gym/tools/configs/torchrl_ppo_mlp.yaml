@@ -9,7 +9,10 @@
 # frames (docs/agents.md, "Per seed").
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 7e6   # 23-25 minutes with its evaluations, two runs at a time on the 2-core machine
+  # 9.01 M frames with its evaluations: 12-14 min on the faster of the two AVX2 hosts measured, 23 on
+  # the slower, two runs at a time on the 2-core machine. At 7 M frames (agents/curves/trials/
+  # torchrl_ppo_mlp_7m/) every seed held too, but no final policy met the 10-60 m error.
+  n_timesteps: !!float 9e6
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5

@@ -9,7 +9,7 @@
 # frames (docs/agents.md, "Per seed").
 VBSHover-v0:
   n_envs: 64
-  n_timesteps: !!float 9e6   # the trial: 9 M frames instead of 7 M
+  n_timesteps: !!float 7e6   # the budget before 9 M frames (23-25 min on the slower AVX2 host, two runs at a time)
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
   n_epochs: 5
