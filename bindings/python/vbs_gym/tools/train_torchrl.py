@@ -57,6 +57,7 @@ nothing else imports it.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import os
 import sys
@@ -335,8 +336,6 @@ def save_policy(actor_net: nn.Module, action_distribution: str, env_kwargs: dict
     """Save the deterministic policy of ``actor_net`` with ``torch.save``, as ``vbs-gym eval
     --policy`` loads it; its ``vbs_env_kwargs`` are what it needs of the environments (its action
     mode). The module is a copy: training goes on changing ``actor_net``."""
-    import copy
-
     policy = deterministic_policy(copy.deepcopy(actor_net), action_distribution)
     policy.vbs_env_kwargs = env_kwargs
     os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
