@@ -35,3 +35,31 @@ def test_staggered_reset_puts_each_env_its_own_number_of_steps_into_an_episode()
             first_end[i] = step
     np.testing.assert_array_equal(first_end, horizon - k)
     env.close()
+
+
+def test_staggered_reset_leaves_the_monitor_counting_each_environments_own_episode():
+    """The stagger's masked resets bypass ``VecMonitor``; the wrapper clears the monitor's
+    counters there, so every episode it reports, the first included, is one whole episode of
+    the environment (``horizon`` steps, the return of those steps), not the stagger plus it."""
+    n, horizon, seed = 6, 20, 5
+    _, StaggeredReset = _wrappers()
+    venv = VBSVecEnv(n, max_episode_steps=horizon)
+    venv.seed(2)
+    env = StaggeredReset(VecMonitor(venv), horizon, seed=seed)
+    env.reset()
+    zero = np.zeros((n,) + env.action_space.shape, dtype=np.float32)
+    lengths, first, later, own, count = [], [], [], np.zeros(n), np.zeros(n, dtype=int)
+    for _ in range(2 * horizon):
+        _, rew, done, infos = env.step(zero)
+        own += rew
+        for i in np.flatnonzero(done):
+            lengths.append(infos[i]["episode"]["l"])
+            (first if count[i] == 0 else later).append((infos[i]["episode"]["r"], own[i]))
+            own[i], count[i] = 0.0, count[i] + 1
+    assert len(first) == n and len(later) >= n - 1
+    assert set(lengths) == {horizon}, lengths
+    # A first episode's return also counts the stagger's zero-command steps, which the learner
+    # did not see (rewards are <= 0); a later one is exactly the learner's.
+    assert all(r <= seen + 1e-3 for r, seen in first), first
+    np.testing.assert_allclose([r for r, _ in later], [seen for _, seen in later], rtol=1e-5)
+    env.close()

@@ -75,7 +75,7 @@ def staggered_start(obs, num_envs: int, horizon: int, rng: np.random.Generator, 
 
 
 def _wrappers():
-    from stable_baselines3.common.vec_env import VecEnvWrapper
+    from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor
 
     from ..sb3 import VBSVecEnv
 
@@ -101,7 +101,12 @@ def _wrappers():
     class StaggeredReset(VecEnvWrapper):
         """On reset, step the batch with zero commands and reset environment ``i`` so that it
         ends ``k_i`` steps into a fresh episode, ``k_i`` uniform over the horizon. The vehicle
-        rests at the surface meanwhile, so this only shortens the first episode of each."""
+        rests at the surface meanwhile, so this only shortens the first episode of each.
+
+        A ``VecMonitor`` below counts each environment's episode from that environment's own
+        reset: the masked resets bypass it, so they also clear its counters for those
+        environments. Without that, its first episodes ran over the stagger too (an
+        ``ep_len_mean`` of 700-850 with 600-step episodes early in training)."""
 
         def __init__(self, venv, horizon: int, seed: int | None = None):
             super().__init__(venv)
@@ -110,17 +115,27 @@ def _wrappers():
 
         def reset(self):
             obs = self.venv.reset()
-            inner = self.venv
+            inner, monitors = self.venv, []
             while not isinstance(inner, VBSVecEnv):
+                if isinstance(inner, VecMonitor):
+                    monitors.append(inner)
                 inner = inner.venv  # down to VBSVecEnv (its .venv is the native vector env)
             zero = np.zeros((self.num_envs,) + self.action_space.shape, dtype=np.float32)
+
+            def reset_masked(mask):
+                obs = inner.venv.reset(options={"reset_mask": mask})[0]
+                for m in monitors:
+                    m.episode_returns[mask] = 0.0
+                    m.episode_lengths[mask] = 0
+                return obs
+
             return staggered_start(
                 obs,
                 self.num_envs,
                 self.horizon,
                 self.rng,
                 step_zero=lambda: self.venv.step(zero)[0],
-                reset_masked=lambda mask: inner.venv.reset(options={"reset_mask": mask})[0],
+                reset_masked=reset_masked,
             )
 
         def step_wait(self):
