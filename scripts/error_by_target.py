@@ -19,6 +19,7 @@ import argparse
 import numpy as np
 
 from vbs_gym.evaluation import evaluate
+from vbs_gym.evaluation.metrics import first_arrival
 
 OVERSHOOT_STEPS = 100
 SETTLE_STEPS = 200
@@ -37,11 +38,10 @@ def rows(tr) -> list[tuple]:
     out = []
     for i in np.argsort(tr.target):
         e = err[tr.live[:, i], i]
-        arrived = np.flatnonzero(np.abs(e) <= 1.0)
-        if not arrived.size:
+        a = first_arrival(e)
+        if a is None:
             out.append((float(tr.target[i]),) + (None,) * 9)
             continue
-        a = int(arrived[0])
         last = e[-LAST_STEPS:] if e.size >= a + LAST_STEPS else e[a:]
         live = np.flatnonzero(tr.live[:, i])
         out.append((float(tr.target[i]), a, _rms(e[a:]), _rms(e[a : a + OVERSHOOT_STEPS]),

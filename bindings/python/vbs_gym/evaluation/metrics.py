@@ -107,9 +107,9 @@ class Traces:
         }
         if events and t.size:
             ev = []
-            near = np.flatnonzero(np.abs(tr["depth"] - self.target[i]) <= 1.0)
-            if near.size:
-                ev.append((float(t[near[0]]), "arrived"))
+            arrival = first_arrival(tr["depth"] - self.target[i])
+            if arrival is not None:
+                ev.append((float(t[arrival]), "arrived"))
             if self.payload_released is not None:
                 gone = np.flatnonzero(self.payload_released[live, i] > 0.0)
                 if gone.size:
@@ -118,6 +118,18 @@ class Traces:
                 ev.append((float(t[-1]), "terminated"))
             tr["events"] = ev
         return tr
+
+
+ARRIVAL_BAND_M = 1.0
+"""An episode has arrived once its depth error is within this band (m): the RMSE is taken from
+the first such step, the trace's "arrived" event marks it, and success needs the last step in
+it."""
+
+
+def first_arrival(depth_error: np.ndarray) -> int | None:
+    """The index of the first step whose depth error is within :data:`ARRIVAL_BAND_M`, or None."""
+    near = np.flatnonzero(np.abs(depth_error) <= ARRIVAL_BAND_M)
+    return int(near[0]) if near.size else None
 
 
 def count_reversals(flow: np.ndarray, threshold: float) -> int:
@@ -194,9 +206,9 @@ def episode_metrics(tr: Traces, returns: np.ndarray, terminated: np.ndarray) -> 
         e = err[tr.live[:, i], i]
         if e.size == 0:
             continue
-        arrived = np.flatnonzero(np.abs(e) <= 1.0)
-        if arrived.size:
-            rmse[i] = float(np.sqrt(np.mean(e[arrived[0] :] ** 2)))
+        arrival = first_arrival(e)
+        if arrival is not None:
+            rmse[i] = float(np.sqrt(np.mean(e[arrival:] ** 2)))
         outside = np.flatnonzero(np.abs(e) > 0.5)
         if outside.size == 0:
             settle[i] = 0.0
@@ -205,7 +217,7 @@ def episode_metrics(tr: Traces, returns: np.ndarray, terminated: np.ndarray) -> 
         else:
             settle[i] = float(steps * period)  # never settled: the horizon
         over[i] = max(0.0, float(np.max(e)))
-        final_ok[i] = abs(e[-1]) <= 1.0
+        final_ok[i] = abs(e[-1]) <= ARRIVAL_BAND_M
     reversals = np.zeros(n)
     at_limit = np.zeros(n)
     if tr.pump_flow is not None:
