@@ -16,11 +16,13 @@ from collections.abc import Sequence
 from .tools import bench, reproduce, soak, train
 from .tools import eval as eval_
 from .tools import front as front_
+from .tools import selection
 
 #: Subcommand name -> tool module, in the order of ``vbs-gym --help``.
 COMMANDS = {
     "eval": eval_,
     "front": front_,
+    "select": selection,
     "reproduce": reproduce,
     "bench": bench,
     "soak": soak,
@@ -51,7 +53,7 @@ def requirements(args: argparse.Namespace) -> list[tuple[str, str, str]]:
     e.g. ``("vbs-gym eval --plots", "matplotlib", "plots")``."""
     cmd = args.command
     need: list[tuple[str, str, str]] = []
-    if cmd in ("eval", "front"):
+    if cmd in ("eval", "front", "select"):
         policies = [str(p) for p in getattr(args, "policies", None) or []]
         if getattr(args, "plots", None):
             need.append((f"vbs-gym {cmd} --plots", "matplotlib", "plots"))

@@ -5,6 +5,7 @@ Each tool is a module with ``HELP`` (its one-line description), ``add_arguments(
 trainers also have ``main(argv)`` for the scripts in ``agents/``.
 
 - :mod:`.eval`: ``vbs-gym eval``, policies on the scenario suite (:func:`vbs_gym.evaluate`);
+- :mod:`.selection`: ``vbs-gym select``, the fixed rule that picks the policy to ship among seeds;
 - :mod:`.reproduce`: ``vbs-gym reproduce``, the paper's experiments into ``docs/reproduction/``;
 - :mod:`.bench`: ``vbs-gym bench``, env-steps/s of every stepper, against
   :mod:`.numpy_plant`, the plant written in NumPy;
