@@ -91,26 +91,37 @@ def select(policies: Sequence[str], *, episodes: int = 16, seed: int = 10_000, p
         by[row["policy"]][row["scenario"]] = row
     lqr = by[names[0]]
     scores: dict[str, dict[str, Any]] = {}
-    for name in names[1:]:
+    for spec, name in zip(policies, names[1:]):
+        # Named by the spec as given (seeds' models share a file name), less its statistics.
+        label = spec.split("@")[0] if isinstance(spec, str) else name
+        label = label if label not in scores else name
         g, ok, gr = gate(by[name], lqr)
         sc, sr = suite(by[name], lqr)
-        scores[name] = {"gate": g, "passes": ok, "suite": sc, "gate_ratios": gr, "suite_ratios": sr,
-                        "success": {s: by[name][s]["success_rate"] for s in lqr}}
+        scores[label] = {"gate": g, "passes": ok, "suite": sc, "gate_ratios": gr, "suite_ratios": sr,
+                         "success": {s: by[name][s]["success_rate"] for s in lqr}}
     pick = choose({n: (v["gate"], v["passes"], v["suite"]) for n, v in scores.items()})
-    return {"rows": res.rows, "scores": scores, "pick": pick, "settings": res.settings}
+    reference = {"rmse_m": {s: r["depth_rmse_m"] for s, r in lqr.items()},
+                 "success": {s: r["success_rate"] for s, r in lqr.items()}}
+    return {"rows": res.rows, "scores": scores, "pick": pick, "reference": reference, "settings": res.settings}
 
 
 def table(result: Mapping[str, Any]) -> str:
     scores = result["scores"]
     scen = list(next(iter(scores.values()))["suite_ratios"]) if scores else []
-    head = f"{'policy':<24} {'gate':>6} {'passes':>6} {'suite':>6}  " + " ".join(f"{s:>15}" for s in scen)
+    width = max([24, *(len(n) for n in scores)])
+    head = f"{'policy':<{width}} {'gate':>6} {'passes':>6} {'suite':>6}  " + " ".join(f"{s:>15}" for s in scen)
     lines = [head, "-" * len(head)]
+    ref = result.get("reference")
+    if ref is not None:
+        cells = [f"{ref['rmse_m'][s] if ref['rmse_m'][s] is not None else float('nan'):6.3f} ({(ref['success'][s] or 0.0):4.2f})"
+                 for s in scen]
+        lines.append(f"{REFERENCE + ' (RMSE m)':<{width}} {'':>6} {'':>6} {'':>6}  " + " ".join(f"{c:>15}" for c in cells))
     for name, v in scores.items():
         cells = []
         for s in scen:
             r, ok = v["suite_ratios"][s], v["success"][s]
             cells.append(f"{'fail' if math.isinf(r) else f'{r:.2f}':>6} ({(ok or 0.0):4.2f})")
-        lines.append(f"{name[-24:]:<24} {v['gate']:6.2f} {'yes' if v['passes'] else 'no':>6} {v['suite']:6.2f}  "
+        lines.append(f"{name:<{width}} {v['gate']:6.2f} {'yes' if v['passes'] else 'no':>6} {v['suite']:6.2f}  "
                      + " ".join(f"{c:>15}" for c in cells))
     lines.append("")
     lines.append(f"pick: {result['pick'] if result['pick'] is not None else 'none (no policy passes the gate)'}")
