@@ -64,11 +64,22 @@ def test_the_pick_is_the_best_suite_score_among_those_through_the_gate():
     assert selection.choose({"c": (1.2, False, 0.3)}) is None
 
 
-def test_select_runs_the_rule_on_the_suite(capsys):
+def test_select_runs_the_rule_on_the_suite(capsys, tmp_path):
+    import json
+
     from vbs_gym.cli import main
 
-    assert main(["select", "--policy", "pid", "--episodes", "1", "--seed", "3", "--no-progress"]) == 0
+    path = tmp_path / "select.json"
+    assert main(["select", "--policy", "pid", "--episodes", "1", "--seed", "3", "--no-progress", "--json", str(path)]) == 0
     out = capsys.readouterr().out
     assert "pick:" in out and "pid" in out
     for s in ("nominal", "targets_10_60", "payload_release"):
         assert s in out
+    doc = json.loads(path.read_text())
+    pid = doc["scores"]["pid"]
+    # The table's figures are the JSON's: the gate against the rows of the same run.
+    rows = {(r["policy"], r["scenario"]): r for r in doc["rows"]}
+    want = max(rows[("pid", s)]["depth_rmse_m"] / rows[("lqr", s)]["depth_rmse_m"] for s in ("nominal", "targets_10_60"))
+    assert pid["gate"] >= want - 1e-12
+    assert doc["pick"] == ("pid" if pid["passes"] else None)
+    assert set(pid["suite_ratios"]) == {r["scenario"] for r in doc["rows"]}

@@ -23,6 +23,7 @@ The energy counts in the gate only: off the two target scenarios the suite score
 from __future__ import annotations
 
 import argparse
+import json
 import math
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -134,6 +135,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--episodes", type=int, default=16, help="episodes per scenario (default 16)")
     p.add_argument("--seed", type=int, default=10_000,
                    help="episode i uses seed SEED + i (default 10000, the validation seeds)")
+    p.add_argument("--json", default=None, metavar="PATH", help="write the scores, the pick and the evaluation rows as JSON")
     p.add_argument("--progress", dest="progress", action="store_true", default=None, help="show a progress bar")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
 
@@ -141,6 +143,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     result = select(args.policies, episodes=args.episodes, seed=args.seed, progress=args.progress)
     print(table(result))
+    if args.json:
+        # Infinite scores (a failed scenario) as null: JSON has no infinity.
+        def finite(x: Any) -> Any:
+            if isinstance(x, float) and not math.isfinite(x):
+                return None
+            if isinstance(x, Mapping):
+                return {k: finite(v) for k, v in x.items()}
+            if isinstance(x, (list, tuple)):
+                return [finite(v) for v in x]
+            return x
+
+        with open(args.json, "w", encoding="utf-8") as f:
+            json.dump(finite(dict(result)), f, indent=2)
     print(f"\ngate: the worst of RMSE / LQR and energy / (LQR / 2) on {' and '.join(GATE_SCENARIOS)}, with success "
           f">= {SUCCESS}; suite: the worst RMSE / LQR over the scenarios (in brackets the success; 'fail' below "
           f"min({SUCCESS}, the LQR's)). {args.episodes} episodes per scenario, seeds {args.seed}-{args.seed + args.episodes - 1}.")
