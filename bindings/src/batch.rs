@@ -224,23 +224,31 @@ impl BatchEnv {
     /// None: all). `seeds` is None (continue each stream) or a list of num_envs ints or Nones.
     /// `target_depths` is None or num_envs floats or Nones: the new episode's target depth (m)
     /// of each environment, None keeping the episode's own (docs/model.md section 12).
+    /// `weights` is None or num_envs rows of the objective weights (3 non-negative floats, not
+    /// all 0) or Nones, with `reward.preference = "simplex"` only.
     /// Returns `(obs, info)`: the observation of every environment (rows not reset keep their
     /// latest observation) and the reset state as info arrays.
-    #[pyo3(signature = (mask=None, seeds=None, target_depths=None))]
+    #[pyo3(signature = (mask=None, seeds=None, target_depths=None, weights=None))]
     fn reset<'py>(
         &self,
         py: Python<'py>,
         mask: Option<&Bound<'py, PyAny>>,
         seeds: Option<&Bound<'py, PyAny>>,
         target_depths: Option<&Bound<'py, PyAny>>,
+        weights: Option<&Bound<'py, PyAny>>,
     ) -> VbsResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
         let n = self.num_envs;
         let mask = convert::mask(mask, n)?;
         let seeds = convert::seeds(seeds, n)?;
         let targets = convert::targets(target_depths, n)?;
+        let weights = convert::weights(weights, n)?;
         let mut g = self.lock()?;
         let Shared { inner, obs } = &mut *g;
-        py.detach(|| catch(|| inner.reset_to(&mask, &seeds, targets.as_deref(), obs)))?;
+        let goals = env_core::Goals {
+            target_depths: targets.as_deref(),
+            weights: weights.as_deref(),
+        };
+        py.detach(|| catch(|| inner.reset_with(&mask, &seeds, &goals, obs)))?;
         let mut out = StepOutput::new(&g.inner);
         catch(|| g.inner.reset_info(&mask, out.buffers()))?;
         let info = g.info_dict(py, out.take_info())?;

@@ -332,3 +332,35 @@ pub fn targets(obj: Option<&Bound<'_, PyAny>>, n: usize) -> VbsResult<Option<Vec
     }
     Ok(Some(v))
 }
+
+/// Per-environment objective weights for a reset: None, or `n` items each None or a sequence of
+/// [`env_core::objectives::COUNT`] numbers (the core checks their values).
+pub fn weights(
+    obj: Option<&Bound<'_, PyAny>>,
+    n: usize,
+) -> VbsResult<Option<Vec<Option<[f64; env_core::objectives::COUNT]>>>> {
+    const COUNT: usize = env_core::objectives::COUNT;
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let what = format!("weights must hold {n} rows (each None or {COUNT} numbers), one per environment");
+    let mut v = Vec::with_capacity(n);
+    for item in obj.try_iter()? {
+        let item = item?;
+        if item.is_none() {
+            v.push(None);
+            continue;
+        }
+        let row: Vec<f64> = item
+            .extract()
+            .map_err(|_| err(Kind::DType, format!("{what}: got {item}, not a sequence of numbers")))?;
+        let row: [f64; COUNT] = row
+            .try_into()
+            .map_err(|r: Vec<f64>| err(Kind::Shape, format!("{what}: a row holds {} numbers", r.len())))?;
+        v.push(Some(row));
+    }
+    if v.len() != n {
+        return Err(err(Kind::Shape, format!("{what}, got {}", v.len())));
+    }
+    Ok(Some(v))
+}

@@ -92,19 +92,30 @@ fn observation_scales<'py>(py: Python<'py>, params_json: Option<&str>, base: &st
     Ok(d)
 }
 
-/// The largest per-step value of each reward cost term of `base` (over `params_json`),
-/// `[depth, energy, pitch]` (docs/model.md section 12).
+/// The objectives of `base` (over `params_json`), docs/model.md section 12: a dict with, per
+/// objective in `OBJECTIVE_NAMES` order, its `scales`, its largest per-step cost on a surviving
+/// step (`bounds`) and its cost on a terminating step (`termination_costs`), all in SI units,
+/// and the `weights` and `preference` of the parameters.
 #[pyfunction]
 #[pyo3(signature = (params_json=None, base="auv"))]
-fn step_cost_bounds(params_json: Option<&str>, base: &str) -> VbsResult<[f64; 3]> {
-    Ok(params_from(params_json, base)?.step_cost_bounds())
+fn objective_params<'py>(py: Python<'py>, params_json: Option<&str>, base: &str) -> VbsResult<Bound<'py, PyDict>> {
+    let params = params_from(params_json, base)?;
+    let d = PyDict::new(py);
+    d.set_item("scales", params.objective_scales())?;
+    d.set_item("bounds", params.objective_bounds())?;
+    d.set_item("termination_costs", params.termination_costs())?;
+    d.set_item("weights", params.reward.weights)?;
+    d.set_item("arrival_band", params.reward.arrival_band)?;
+    d.set_item("observed_weights", observation::observes_weights(&params))?;
+    Ok(d)
 }
 
-/// The cost charged on the step that terminates an episode of `base` (over `params_json`).
+/// The names of the observation's entries of `base` (over `params_json`), in row order (the
+/// vehicle's layout, then the objective weights when preference-conditioned).
 #[pyfunction]
 #[pyo3(signature = (params_json=None, base="auv"))]
-fn termination_cost(params_json: Option<&str>, base: &str) -> VbsResult<f64> {
-    Ok(params_from(params_json, base)?.termination_cost())
+fn observation_names(params_json: Option<&str>, base: &str) -> VbsResult<Vec<&'static str>> {
+    Ok(observation::names(&params_from(params_json, base)?))
 }
 
 fn obs_names(layout: &[observation::Entry]) -> Vec<&'static str> {
@@ -120,14 +131,20 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linearize, m)?)?;
     m.add_function(wrap_pyfunction!(rust_throughput, m)?)?;
     m.add_function(wrap_pyfunction!(observation_scales, m)?)?;
-    m.add_function(wrap_pyfunction!(step_cost_bounds, m)?)?;
-    m.add_function(wrap_pyfunction!(termination_cost, m)?)?;
+    m.add_function(wrap_pyfunction!(objective_params, m)?)?;
+    m.add_function(wrap_pyfunction!(observation_names, m)?)?;
     m.add("AUV_OBS_DIM", env_core::AUV_OBS_DIM)?;
     m.add("BUOY_OBS_DIM", env_core::BUOY_OBS_DIM)?;
     m.add("AUV_OBS_NAMES", PyTuple::new(m.py(), obs_names(&observation::AUV))?)?;
     m.add("BUOY_OBS_NAMES", PyTuple::new(m.py(), obs_names(&observation::BUOY))?)?;
     m.add("INFO_KEYS", PyTuple::new(m.py(), env_core::INFO_KEYS)?)?;
     m.add("PER_TANK_KEYS", PyTuple::new(m.py(), env_core::PER_TANK_KEYS)?)?;
+    m.add(
+        "PER_OBJECTIVE_KEYS",
+        PyTuple::new(m.py(), env_core::PER_OBJECTIVE_KEYS)?,
+    )?;
+    m.add("OBJECTIVE_NAMES", PyTuple::new(m.py(), env_core::objectives::NAMES)?)?;
+    m.add("OBJECTIVE_UNITS", PyTuple::new(m.py(), env_core::objectives::UNITS)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     baselines::register(m)?;
     Ok(())

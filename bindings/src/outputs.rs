@@ -34,6 +34,7 @@ pub struct Borrowed<'py> {
 fn info_shape(width: Width, n: usize, tanks: usize) -> Vec<usize> {
     match width {
         Width::Tank => vec![n, tanks],
+        Width::Objective => vec![n, env_core::objectives::COUNT],
         _ => vec![n],
     }
 }

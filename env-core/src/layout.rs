@@ -89,8 +89,14 @@ lane_fields!(
     depth_error_integral,
     measured_ballast1,
     measured_ballast2,
+    // 1 once the true depth has been within reward.arrival_band of the target this episode.
+    arrived,
     // Episode draws.
     target_depth,
+    // The episode's objective weights (reward.weights, or drawn, or given by the reset).
+    weight_arrival_time,
+    weight_hover_error,
+    weight_energy,
     drag_coefficient,
     cg_z,
     trim_mass,
@@ -163,6 +169,17 @@ impl Lane {
                 switch_to: self.switch_to2,
             },
         ]
+    }
+
+    /// The episode's objective weights.
+    #[inline(always)]
+    pub fn weights(&self) -> [f64; crate::objectives::COUNT] {
+        [self.weight_arrival_time, self.weight_hover_error, self.weight_energy]
+    }
+
+    #[inline(always)]
+    pub fn set_weights(&mut self, w: &[f64; crate::objectives::COUNT]) {
+        [self.weight_arrival_time, self.weight_hover_error, self.weight_energy] = *w;
     }
 
     #[inline(always)]

@@ -26,8 +26,9 @@
 //! values outside are clipped, non-finite values are refused.
 //!
 //! ## Reward
-//! `r = -(w_depth |z - z_target| / depth_scale + w_energy E_step / energy_scale
-//! + w_pitch |theta| / pitch_scale)`, each term reported in the step's info buffers.
+//! A vector of the benchmark's three objectives ([`objectives`]: arrival time, hover squared
+//! error, pump energy), each minus the step's cost over its scale, and the scalar reward, their
+//! weighted sum; both are in the step's outputs (`vector_reward`, `reward`).
 //!
 //! ## Episode
 //! Starts at the surface, at rest, neutrally ballasted, pumps off with the valve set for neither
@@ -44,6 +45,7 @@ pub mod layout;
 pub mod linearize;
 pub mod log;
 pub mod model;
+pub mod objectives;
 pub mod observation;
 pub mod params;
 pub mod pump;
@@ -54,7 +56,7 @@ pub mod tanh;
 pub mod throughput;
 pub mod trig;
 
-pub use batch::{BatchEnv, Plant, StepBuffers, StepOutput, INFO_KEYS, PER_TANK_KEYS};
+pub use batch::{BatchEnv, Goals, Plant, StepBuffers, StepOutput, INFO_KEYS, PER_OBJECTIVE_KEYS, PER_TANK_KEYS};
 pub use error::{Error, Result};
 pub use linearize::{linearize, Linearization};
 pub use observation::{AUV_OBS_DIM, BUOY_OBS_DIM};

@@ -3,7 +3,7 @@
 //! written: the batched stepper scales with it, the baselines un-scale with it, and the Python
 //! bindings export its names and scales (`_core.AUV_OBS_NAMES`, `_core.observation_scales`).
 
-use crate::params::{Params, Vehicle};
+use crate::params::{Params, Preference, Vehicle};
 use crate::sensors::Readings;
 
 /// One entry of an observation row.
@@ -85,6 +85,36 @@ pub const AUV_OBS_DIM: usize = AUV.len();
 /// Observation length of the buoy.
 pub const BUOY_OBS_DIM: usize = BUOY.len();
 
+/// The names of the entries a preference-conditioned observation appends
+/// (`reward.preference = "simplex"`): the episode's objective weights over their sum.
+pub const WEIGHT_NAMES: [&str; crate::objectives::COUNT] =
+    ["weight_arrival_time", "weight_hover_error", "weight_energy"];
+
+/// Whether the observation ends with the objective weights.
+pub fn observes_weights(p: &Params) -> bool {
+    p.reward.preference == Preference::Simplex
+}
+
+/// The observation's length under `p`: the vehicle's layout, then the weights when
+/// preference-conditioned.
+pub fn obs_dim(p: &Params) -> usize {
+    layout(p.vehicle).len()
+        + if observes_weights(p) {
+            crate::objectives::COUNT
+        } else {
+            0
+        }
+}
+
+/// The names of the observation's entries under `p`, in row order.
+pub fn names(p: &Params) -> Vec<&'static str> {
+    let mut names: Vec<_> = layout(p.vehicle).iter().map(|e| e.name()).collect();
+    if observes_weights(p) {
+        names.extend(WEIGHT_NAMES);
+    }
+    names
+}
+
 /// The entries of `vehicle`'s observation, in row order.
 pub fn layout(vehicle: Vehicle) -> &'static [Entry] {
     match vehicle {
@@ -132,6 +162,8 @@ pub struct Measured {
     pub last_command: [f64; 2],
     /// m s.
     pub depth_error_integral: f64,
+    /// The episode's objective weights over their sum (shown only when preference-conditioned).
+    pub weights: [f64; crate::objectives::COUNT],
 }
 
 impl Measured {
@@ -198,6 +230,8 @@ pub struct Scales {
     pub heave_velocity_fine: f64,
     /// m s.
     pub depth_error_integral: f64,
+    /// Whether rows end with the objective weights.
+    pub weights: bool,
 }
 
 impl Scales {
@@ -215,6 +249,7 @@ impl Scales {
             depth_error_fine: o.depth_error_fine_scale,
             heave_velocity_fine: o.heave_velocity_fine_scale,
             depth_error_integral: o.integral_limit,
+            weights: observes_weights(p),
         }
     }
 
@@ -274,6 +309,12 @@ impl Scales {
                 unrolled!(self, m, fine, row, BUOY, 0 1 2 3 4 5 6 7 8);
             }
         }
+        if self.weights {
+            let base = layout(self.vehicle).len();
+            for (x, w) in row[base..base + crate::objectives::COUNT].iter_mut().zip(m.weights) {
+                *x = w as f32;
+            }
+        }
     }
 
     /// One entry divided by its scale and clipped to [-1, 1], as f32; the fine entries are
@@ -331,6 +372,7 @@ mod tests {
             },
             last_command: [0.25, -1.0],
             depth_error_integral: -42.0,
+            weights: [0.5, 0.25, 0.25],
         }
     }
 

@@ -309,27 +309,54 @@ fn default_pitch_limit() -> f64 {
     30.0_f64.to_radians()
 }
 
-/// Reward r = -(depth + energy + pitch + termination) per step (docs/model.md section 12):
-/// depth = w_depth |e_z|/depth_scale, energy = w_energy E/energy_scale, pitch =
-/// w_pitch |theta|/pitch_scale, each at most its bound ([`Params::step_cost_bounds`]), and on the
-/// step that terminates the episode the termination cost ([`Params::termination_cost`]).
+/// The reward: a vector of the benchmark's objectives and its weighted sum (docs/model.md
+/// section 12, [`crate::objectives`]). Each step costs, per objective, in SI units:
+/// - `arrival_time`: the control period T while the vehicle has not yet been within
+///   `arrival_band` of the target (s);
+/// - `hover_error`: from that first arrival on, min(e^2, arrival_band^2) T (m^2 s);
+/// - `energy`: the step's pump energy (J);
+///
+/// and, on the step that terminates the episode, each objective's termination cost
+/// ([`Params::termination_costs`]). The vector reward is minus each cost over its scale; the
+/// scalar reward is the weighted sum of the vector.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Reward {
-    pub depth_weight: f64,
-    pub energy_weight: f64,
-    pub pitch_weight: f64,
-    /// Depth error (m) that costs one unit per step.
-    pub depth_scale: f64,
+    /// The vehicle has arrived once its true depth is within this distance of the target (m):
+    /// the hover error counts from that step on, the arrival time until it.
+    pub arrival_band: f64,
+    /// Arrival time (s) that costs one unit of reward.
+    pub time_scale: f64,
+    /// Hover squared error (m^2 s) that costs one unit.
+    pub hover_scale: f64,
     /// Pump energy (J) that costs one unit.
     pub energy_scale: f64,
-    /// Pitch (rad) that costs one unit per step.
-    pub pitch_scale: f64,
-    /// Cost of the step that terminates the episode (seabed, crush depth, pitch limit, a
-    /// non-finite state). `null` (the default): (steps in the horizon + 1) times the largest
-    /// per-step cost, so that no terminated episode returns as much as any that survives.
+    /// Weights of the objectives in the scalar reward, in [`crate::objectives::NAMES`] order
+    /// (with `preference = "simplex"`, the per-episode draw replaces them).
+    pub weights: [f64; crate::objectives::COUNT],
+    /// `"fixed"`: every episode uses `weights`; `"simplex"`: each episode draws its weights
+    /// uniformly on the simplex (times the number of objectives, so that its centre is the
+    /// default weights) or takes them from the reset, and the observation shows them.
     #[serde(default)]
-    pub termination_cost: Option<f64>,
+    pub preference: Preference,
+    /// Cost of the step that terminates the episode (seabed, crush depth, pitch limit, a
+    /// non-finite state), per objective in its SI unit. `null` (the default): (steps in the
+    /// horizon + 1) times each objective's largest per-step cost, so that in every objective no
+    /// terminated episode does as well as any that survives.
+    #[serde(default)]
+    pub termination_cost: Option<[f64; crate::objectives::COUNT]>,
+}
+
+/// How an episode's objective weights are chosen (`reward.preference`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preference {
+    /// `reward.weights` in every episode; not observed.
+    #[default]
+    Fixed,
+    /// Drawn per episode uniformly on the simplex (times the number of objectives), or given
+    /// by the reset; observed (preference-conditioned policies).
+    Simplex,
 }
 
 /// Observation scaling: each quantity is divided by its scale and clipped to [-1, 1].
@@ -537,13 +564,17 @@ impl Params {
                 // pitched to 46 deg found an unphysical hover (docs/model.md section 12).
                 pitch_limit: 30.0 * deg,
             },
+            // The scales keep the scalar reward continuous at the band's edge with the default
+            // weights: a second before arrival costs what a second at the band's edge after it
+            // does (time_scale = hover_scale / band^2), so neither staying out of the band nor
+            // leaving it pays (docs/model.md section 12).
             reward: Reward {
-                depth_weight: 1.0,
-                energy_weight: 0.1,
-                pitch_weight: 0.1,
-                depth_scale: 10.0,
-                energy_scale: 100.0,
-                pitch_scale: 10.0 * deg,
+                arrival_band: 1.0,
+                time_scale: 1.0,
+                hover_scale: 1.0,
+                energy_scale: 500.0,
+                weights: [1.0; crate::objectives::COUNT],
+                preference: Preference::Fixed,
                 termination_cost: None,
             },
             observation: Observation {
@@ -582,7 +613,9 @@ impl Params {
         p.observation.depth_error_fine_scale = 0.1;
         p.observation.integral_band = 0.3;
         p.observation.integral_limit = 10.0;
-        p.reward.depth_scale = 0.5;
+        // A tank test's hover band is 10 cm; time_scale = hover_scale / band^2 as for the AUV.
+        p.reward.arrival_band = 0.1;
+        p.reward.hover_scale = 0.01;
         // The VBS alone is lighter and faster: the largest step of the physics-step study that
         // keeps its dives within the 1e-3 m bound (5.9e-4 m under bang-bang in the tank; 1/12 s
         // left 1.04e-3 m).
@@ -603,7 +636,8 @@ impl Params {
         p.observation.depth_error_fine_scale = 1.0;
         p.observation.integral_band = 3.0;
         p.observation.integral_limit = 100.0;
-        p.reward.depth_scale = 10.0;
+        p.reward.arrival_band = 1.0;
+        p.reward.hover_scale = 1.0;
         p
     }
 
@@ -840,14 +874,15 @@ impl Params {
         }
 
         let rw = &self.reward;
-        v.non_negative("reward.depth_weight", rw.depth_weight)?;
-        v.non_negative("reward.energy_weight", rw.energy_weight)?;
-        v.non_negative("reward.pitch_weight", rw.pitch_weight)?;
-        v.positive("reward.depth_scale", rw.depth_scale)?;
+        v.positive("reward.arrival_band", rw.arrival_band)?;
+        v.positive("reward.time_scale", rw.time_scale)?;
+        v.positive("reward.hover_scale", rw.hover_scale)?;
         v.positive("reward.energy_scale", rw.energy_scale)?;
-        v.positive("reward.pitch_scale", rw.pitch_scale)?;
+        crate::objectives::check_weights("reward.weights", &rw.weights)?;
         if let Some(c) = rw.termination_cost {
-            v.non_negative("reward.termination_cost", c)?;
+            for (name, cost) in crate::objectives::NAMES.iter().zip(c) {
+                v.non_negative(&format!("reward.termination_cost ({name})"), cost)?;
+            }
         }
 
         let o = &self.observation;
@@ -908,15 +943,15 @@ impl Params {
             .max(1.0) as u64
     }
 
-    /// The largest value of each per-step cost term, [depth, energy, pitch] (the terms are
-    /// clipped to them, which the defaults never need):
-    /// - depth: a surviving vehicle is within [0, crush_depth) and so is the target, so
-    ///   |e_z| < crush_depth;
+    /// The largest per-step cost of each objective on a step the vehicle survives, in SI units
+    /// ([`crate::objectives::NAMES`] order; the costs are clipped to them, which only a
+    /// terminating step can need):
+    /// - arrival time: one control period T (s);
+    /// - hover error: arrival_band^2 T (the error counts up to the band);
     /// - energy: each pump draws at most idle_power + rated_pressure max_flow / (rho eta) (it
     ///   cannot expel against more than its rated head), over one control period, with rho the
-    ///   lowest water density the parameters allow;
-    /// - pitch: a surviving vehicle is within the pitch limit.
-    pub fn step_cost_bounds(&self) -> [f64; 3] {
+    ///   lowest water density the parameters allow (J).
+    pub fn objective_bounds(&self) -> [f64; crate::objectives::COUNT] {
         let rw = &self.reward;
         let w = &self.water;
         let mut density = w.density;
@@ -927,24 +962,40 @@ impl Params {
             density -= w.pycnocline.density_jump.abs();
         }
         let v = &self.vbs;
+        let period = self.timing.control_period;
         let power = v.idle_power + v.rated_pressure * v.max_flow / (density.max(1.0) * v.efficiency);
-        let energy = self.tanks() as f64 * power * self.timing.control_period;
         [
-            rw.depth_weight * self.episode.crush_depth / rw.depth_scale,
-            rw.energy_weight * energy / rw.energy_scale,
-            rw.pitch_weight * self.episode.pitch_limit / rw.pitch_scale,
+            period,
+            rw.arrival_band * rw.arrival_band * period,
+            self.tanks() as f64 * power * period,
         ]
     }
 
-    /// The cost of a terminating step: `reward.termination_cost`, or by default
-    /// (horizon_steps + 1) x the sum of [`Params::step_cost_bounds`]. Then a terminated
-    /// episode costs more than horizon_steps steps at the largest cost, the most any surviving
-    /// episode can cost, undiscounted or discounted (docs/model.md section 12).
-    pub fn termination_cost(&self) -> f64 {
+    /// Each objective's cost on a terminating step, in SI units: `reward.termination_cost`, or
+    /// by default (horizon_steps + 1) x [`Params::objective_bounds`]. Then in every objective a
+    /// terminated episode costs more than horizon_steps steps at the largest cost, the most any
+    /// surviving episode can cost, undiscounted or discounted (docs/model.md section 12).
+    pub fn termination_costs(&self) -> [f64; crate::objectives::COUNT] {
         self.reward.termination_cost.unwrap_or_else(|| {
-            let max_step: f64 = self.step_cost_bounds().iter().sum();
-            (self.horizon_steps() + 1) as f64 * max_step
+            // In f64: a huge max_time saturates horizon_steps at u64::MAX, where + 1 would overflow.
+            let steps = self.horizon_steps() as f64 + 1.0;
+            self.objective_bounds().map(|b| steps * b)
         })
+    }
+
+    /// The objectives' scales in SI units, [`crate::objectives::NAMES`] order: the vector
+    /// reward is minus each cost over its scale.
+    pub fn objective_scales(&self) -> [f64; crate::objectives::COUNT] {
+        let rw = &self.reward;
+        [rw.time_scale, rw.hover_scale, rw.energy_scale]
+    }
+
+    /// The scalar cost of a terminating step at weights `w`: sum_j w_j C_j / scale_j.
+    pub fn termination_cost(&self, w: &[f64; crate::objectives::COUNT]) -> f64 {
+        crate::objectives::weighted(
+            w,
+            &crate::objectives::scaled(&self.termination_costs(), &self.objective_scales()),
+        )
     }
 
     /// Number of pumps (and tanks) of the vehicle.

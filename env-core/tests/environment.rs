@@ -219,36 +219,54 @@ fn observations_are_scaled_clipped_and_state_mode_is_exact() {
 }
 
 #[test]
-fn reward_is_minus_the_sum_of_its_reported_terms() {
-    let p = Params::auv();
+fn the_reward_is_the_weighted_vector_and_the_vector_the_objectives_costs() {
+    use env_core::objectives::COUNT;
+    let mut p = Params::auv();
+    p.reward.weights = [0.5, 2.0, 1.5];
     let rw = p.reward.clone();
-    let bounds = p.step_cost_bounds();
-    let cost = p.termination_cost();
+    let scales = p.objective_scales();
+    let costs = p.termination_costs();
     let mut one = One::new(p);
-    for k in 0..80 {
-        let c = if k < 40 { [1.0, 0.5] } else { [-0.5, -1.0] };
+    let mut arrived = false;
+    let mut seen = [false; 2];
+    for k in 0..400 {
+        let c = if k < 120 { [1.0, 1.0] } else { [-0.3, -0.3] };
         one.step(&c);
         let o = &one.out;
-        // Each term at most its bound (they bind only on the terminating step).
-        let terms = [
-            (rw.depth_weight * (o.depth[0] - 60.0).abs() / rw.depth_scale).min(bounds[0]),
-            (rw.energy_weight * o.step_energy[0] / rw.energy_scale).min(bounds[1]),
-            (rw.pitch_weight * o.pitch[0].abs() / rw.pitch_scale).min(bounds[2]),
-        ];
-        assert!((o.reward_depth[0] - terms[0]).abs() < 1e-12);
-        assert!((o.reward_energy[0] - terms[1]).abs() < 1e-12);
-        assert!((o.reward_pitch[0] - terms[2]).abs() < 1e-12);
-        let expected = if o.terminated[0] { cost } else { 0.0 };
-        assert_eq!(o.reward_termination[0], expected);
+        let e = o.depth[0] - 60.0;
+        assert!((o.depth_error[0] - e).abs() < 1e-12);
+        // By hand: the period until the first step within the band, then the squared error
+        // (counted up to the band); the step's energy; the termination costs on top.
+        arrived |= e.abs() <= rw.arrival_band;
+        seen[arrived as usize] = true;
+        assert_eq!(o.arrived[0], if arrived { 1.0 } else { 0.0 });
+        let mut expected = if arrived {
+            [0.0, e.abs().min(1.0).powi(2), o.step_energy[0]]
+        } else {
+            [1.0, 0.0, o.step_energy[0]]
+        };
+        if o.terminated[0] {
+            for j in 0..COUNT {
+                expected[j] += costs[j];
+            }
+        }
+        let v = &o.vector_reward[..COUNT];
+        for j in 0..COUNT {
+            assert!(
+                (v[j] + expected[j] / scales[j]).abs() < 1e-12,
+                "step {k}, objective {j}: {v:?}"
+            );
+        }
+        assert_eq!(&o.reward_weights[..], &rw.weights[..]);
         assert_eq!(
             o.reward[0],
-            -(((o.reward_depth[0] + o.reward_energy[0]) + o.reward_pitch[0]) + o.reward_termination[0])
+            (rw.weights[0] * v[0] + rw.weights[1] * v[1]) + rw.weights[2] * v[2]
         );
-        assert!((o.depth_error[0] - (o.depth[0] - 60.0)).abs() < 1e-12);
         if o.terminated[0] {
             break;
         }
     }
+    assert_eq!(seen, [true, true], "the episode must arrive in the run");
 }
 
 #[test]
@@ -374,4 +392,67 @@ fn a_target_depth_out_of_range_is_refused_and_changes_nothing() {
     assert!(e.to_string().contains("target_depth"), "{e}");
     assert_eq!(env.snapshot(), before);
     assert!(obs.iter().all(|&x| x == 0.0));
+}
+
+#[test]
+fn preference_conditioned_episodes_draw_observe_and_take_their_weights() {
+    use env_core::params::Preference;
+    use env_core::{objectives, Goals};
+    let mut p = Params::auv();
+    p.reward.preference = Preference::Simplex;
+    let n = 64;
+    let mut env = BatchEnv::new(p.clone(), n, 5).unwrap();
+    assert_eq!(env.obs_dim(), 14 + objectives::COUNT);
+    let mut obs = vec![0.0; n * env.obs_dim()];
+    env.reset(&vec![true; n], &vec![None; n], &mut obs).unwrap();
+    let mut out = StepOutput::new(&env);
+    env.step(&vec![0.2; n * 2], out.buffers()).unwrap();
+    let dim = env.obs_dim();
+    let mut distinct = std::collections::BTreeSet::new();
+    for i in 0..n {
+        let w = &out.reward_weights[i * 3..i * 3 + 3];
+        assert!((w.iter().sum::<f64>() - 3.0).abs() < 1e-12 && w.iter().all(|x| *x >= 0.0));
+        // The observation ends with the weights over their sum.
+        for j in 0..3 {
+            assert_eq!(out.obs[i * dim + 14 + j], (w[j] / 3.0) as f32);
+        }
+        let v = &out.vector_reward[i * 3..i * 3 + 3];
+        assert_eq!(out.reward[i], (w[0] * v[0] + w[1] * v[1]) + w[2] * v[2]);
+        distinct.insert((w[0] * 1e9) as i64);
+    }
+    assert!(distinct.len() > n / 2, "each episode draws its own weights");
+    // Given weights replace the draw, and only they: the physics of the seed is unchanged.
+    let given = vec![Some([0.0, 2.0, 1.0]); n];
+    let goals = Goals {
+        target_depths: None,
+        weights: Some(&given),
+    };
+    let mut a = BatchEnv::new(p.clone(), n, 9).unwrap();
+    let mut b = BatchEnv::new(p.clone(), n, 9).unwrap();
+    a.reset_with(&vec![true; n], &vec![Some(3); n], &goals, &mut obs)
+        .unwrap();
+    b.reset(&vec![true; n], &vec![Some(3); n], &mut obs).unwrap();
+    let (mut oa, mut ob) = (StepOutput::new(&a), StepOutput::new(&b));
+    a.step(&vec![0.5; n * 2], oa.buffers()).unwrap();
+    b.step(&vec![0.5; n * 2], ob.buffers()).unwrap();
+    assert_eq!(oa.depth, ob.depth);
+    assert_eq!(oa.vector_reward, ob.vector_reward);
+    assert_eq!(&oa.reward_weights[..3], &[0.0, 2.0, 1.0]);
+    assert_eq!(oa.obs[14..17], [0.0, (2.0f64 / 3.0) as f32, (1.0f64 / 3.0) as f32]);
+    // Refused: bad weights, and per-episode weights without the preference option.
+    let bad = vec![Some([0.0, 0.0, 0.0]); n];
+    let goals = Goals {
+        target_depths: None,
+        weights: Some(&bad),
+    };
+    assert!(a.reset_with(&vec![true; n], &vec![None; n], &goals, &mut obs).is_err());
+    let mut fixed = BatchEnv::new(Params::auv(), n, 9).unwrap();
+    let mut obs14 = vec![0.0; n * 14];
+    let goals = Goals {
+        target_depths: None,
+        weights: Some(&given),
+    };
+    assert!(fixed
+        .reset_with(&vec![true; n], &vec![None; n], &goals, &mut obs14)
+        .is_err());
 }

@@ -3,13 +3,16 @@
 
 mod common;
 use common::{quiet_auv, One};
+use env_core::objectives::COUNT;
 use env_core::params::{ActionMode, ObservationMode};
 use env_core::rng::{stream, uniform, Stream};
 use env_core::{BatchEnv, Params, StepOutput};
 
-/// One episode's rewards and how it ended.
+/// One episode's rewards (the scalar reward and each objective's entry of the vector reward)
+/// and how it ended.
 struct Episode {
     rewards: Vec<f64>,
+    vector: [Vec<f64>; COUNT],
     terminated: bool,
 }
 
@@ -35,6 +38,7 @@ fn random_episodes(p: Params, n: usize, seed: u64) -> Vec<Episode> {
     let mut episodes: Vec<Episode> = (0..n)
         .map(|_| Episode {
             rewards: vec![],
+            vector: Default::default(),
             terminated: false,
         })
         .collect();
@@ -68,6 +72,9 @@ fn random_episodes(p: Params, n: usize, seed: u64) -> Vec<Episode> {
                 continue;
             }
             episodes[i].rewards.push(out.reward[i]);
+            for j in 0..COUNT {
+                episodes[i].vector[j].push(out.vector_reward[i * COUNT + j]);
+            }
             if out.terminated[i] || out.truncated[i] {
                 episodes[i].terminated = out.terminated[i];
                 running[i] = false;
@@ -85,8 +92,16 @@ fn return_from(rewards: &[f64], t: usize, gamma: f64) -> f64 {
         .fold(0.0, |g, r| r + gamma * g)
 }
 
-fn check_termination_never_pays(p: Params, n: usize, seed: u64) {
-    let episodes = random_episodes(p.clone(), n, seed);
+/// Termination never pays, for the scalar reward and for each objective's entry of the vector
+/// reward alike: `rewards(e)` picks which of an episode's reward series is checked, `bound` is
+/// its largest per-step cost on a surviving step.
+fn check_never_pays(
+    episodes: &[Episode],
+    horizon: usize,
+    bound: f64,
+    what: &str,
+    rewards: impl Fn(&Episode) -> &[f64],
+) {
     let (ended, survived): (Vec<_>, Vec<_>) = episodes.iter().partition(|e| e.terminated);
     assert!(
         ended.len() >= 3 && survived.len() >= 3,
@@ -94,39 +109,54 @@ fn check_termination_never_pays(p: Params, n: usize, seed: u64) {
         ended.len(),
         survived.len()
     );
-    let horizon = p.horizon_steps() as usize;
-    assert!(survived.iter().all(|e| e.rewards.len() == horizon));
+    assert!(survived.iter().all(|e| rewards(e).len() == horizon));
     // Every per-step cost within its bound on surviving steps.
-    let bound: f64 = p.step_cost_bounds().iter().sum();
-    for e in &episodes {
-        let steps = if e.terminated {
-            e.rewards.len() - 1
-        } else {
-            e.rewards.len()
-        };
-        assert!(e.rewards[..steps].iter().all(|&r| -r <= bound && r <= 0.0));
+    for e in episodes {
+        let r = rewards(e);
+        let steps = if e.terminated { r.len() - 1 } else { r.len() };
+        assert!(
+            r[..steps].iter().all(|&r| -r <= bound * (1.0 + 1e-12) && r <= 0.0),
+            "{what}: a step beyond its bound {bound}"
+        );
     }
     // Undiscounted: the best terminated episode returns less than the worst survivor.
     let best_ended = ended
         .iter()
-        .map(|e| return_from(&e.rewards, 0, 1.0))
+        .map(|e| return_from(rewards(e), 0, 1.0))
         .fold(f64::MIN, f64::max);
     let worst_survivor = survived
         .iter()
-        .map(|e| return_from(&e.rewards, 0, 1.0))
+        .map(|e| return_from(rewards(e), 0, 1.0))
         .fold(f64::MAX, f64::min);
-    assert!(best_ended < worst_survivor, "{best_ended} >= {worst_survivor}");
+    assert!(best_ended < worst_survivor, "{what}: {best_ended} >= {worst_survivor}");
     // Discounted, for every gamma a user may train with: at the step an episode terminates, what
     // it gets from there on is less than what any surviving episode gets from that step on.
     for gamma in [0.9, 0.99, 0.995, 0.999, 1.0] {
         for e in &ended {
-            let t = e.rewards.len() - 1;
-            let ending = return_from(&e.rewards, t, gamma);
+            let t = rewards(e).len() - 1;
+            let ending = return_from(rewards(e), t, gamma);
             for s in &survived {
-                let going_on = return_from(&s.rewards, t, gamma);
-                assert!(ending < going_on, "gamma {gamma}, step {t}: {ending} >= {going_on}");
+                let going_on = return_from(rewards(s), t, gamma);
+                assert!(
+                    ending < going_on,
+                    "{what}, gamma {gamma}, step {t}: {ending} >= {going_on}"
+                );
             }
         }
+    }
+}
+
+fn check_termination_never_pays(p: Params, n: usize, seed: u64) {
+    let episodes = random_episodes(p.clone(), n, seed);
+    let horizon = p.horizon_steps() as usize;
+    let scales = p.objective_scales();
+    let bounds = p.objective_bounds();
+    let w = p.reward.weights;
+    let scalar_bound: f64 = (0..COUNT).map(|j| w[j] * bounds[j] / scales[j]).sum();
+    check_never_pays(&episodes, horizon, scalar_bound, "scalar reward", |e| &e.rewards);
+    for j in 0..COUNT {
+        let name = env_core::objectives::NAMES[j];
+        check_never_pays(&episodes, horizon, bounds[j] / scales[j], name, |e| &e.vector[j]);
     }
 }
 
@@ -154,24 +184,34 @@ fn termination_never_pays_on_the_buoy_at_sea() {
 #[test]
 fn the_termination_cost_is_the_horizon_plus_one_at_the_largest_step_cost() {
     let p = Params::auv();
-    let [depth, energy, pitch] = p.step_cost_bounds();
-    // By hand: 100 m / 10 m; two pumps at 10 W + 6.5e5 Pa x (5/60) kg/s / (1025 x 0.5) over 1 s,
-    // x 0.1 / 100 J; 30 deg / 10 deg x 0.1.
-    assert!((depth - 10.0).abs() < 1e-12);
+    let [time, hover, energy] = p.objective_bounds();
+    // By hand: one control period; the 1 m band squared over it; two pumps at 10 W + 6.5e5 Pa x
+    // (5/60) kg/s / (1025 x 0.5) over 1 s.
+    assert_eq!(time, 1.0);
+    assert_eq!(hover, 1.0);
     let power = 10.0 + 6.5e5 * (5.0 / 60.0) / (1025.0 * 0.5);
-    assert!((energy - 0.1 * 2.0 * power / 100.0).abs() < 1e-12, "{energy}");
-    assert!((pitch - 0.3).abs() < 1e-12);
+    assert!((energy - 2.0 * power).abs() < 1e-9, "{energy}");
     assert_eq!(p.horizon_steps(), 1200);
-    assert!((p.termination_cost() - 1201.0 * (depth + energy + pitch)).abs() < 1e-9);
+    let costs = p.termination_costs();
+    for (c, b) in costs.iter().zip([time, hover, energy]) {
+        assert!((c - 1201.0 * b).abs() < 1e-9);
+    }
+    // The scalar cost at the default weights (all 1): each over its scale, summed.
+    let scalar = p.termination_cost(&p.reward.weights);
+    assert!(
+        (scalar - 1201.0 * (1.0 + 1.0 + energy / 500.0)).abs() < 1e-9,
+        "{scalar}"
+    );
     let mut q = p.clone();
-    q.reward.termination_cost = Some(50.0);
-    assert_eq!(q.termination_cost(), 50.0);
+    q.reward.termination_cost = Some([50.0, 60.0, 70.0]);
+    assert_eq!(q.termination_costs(), [50.0, 60.0, 70.0]);
+    assert!((q.termination_cost(&[1.0, 0.0, 2.0]) - (50.0 + 2.0 * 70.0 / 500.0)).abs() < 1e-12);
 }
 
 #[test]
 fn pitching_past_the_limit_ends_the_episode_with_the_termination_cost() {
     let p = quiet_auv();
-    let cost = p.termination_cost();
+    let cost = p.termination_cost(&p.reward.weights);
     let limit = p.episode.pitch_limit;
     let mut one = One::new(p);
     // Flood the forward tank, empty the aft one: the vehicle pitches over.

@@ -4,8 +4,9 @@
 
 use crate::layout::Lane;
 use crate::model::Conditions;
+use crate::objectives;
 use crate::observation::{Measured, Scales};
-use crate::params::{ObservationMode, Params, Vehicle};
+use crate::params::{ObservationMode, Params, Preference, Vehicle};
 use crate::rng::{self, Stream};
 use crate::sensors::{self, Biases, Readings, Truth};
 
@@ -143,23 +144,27 @@ pub(crate) fn fresh_lane(p: &Params, rng: &mut Stream) -> Lane {
     if let Some(range) = p.episode.start_depth_range {
         lane.depth = rng::uniform_in(rng, range);
     }
+    // The objective weights last, and drawn only when preference-conditioned, so that the
+    // other draws of a seed keep their meaning.
+    let weights = match p.reward.preference {
+        Preference::Fixed => p.reward.weights,
+        Preference::Simplex => objectives::draw_simplex(rng),
+    };
+    lane.set_weights(&weights);
     lane
 }
 
-/// A new episode for one environment, as a reset starts it: a [`fresh_lane`] (with `target`, if
-/// given, as its target depth), its first sensor readings at rest and its first observation
-/// row. Used by `BatchEnv::reset_to` and by the step kernel's autoreset, so both give the same
-/// bits.
-pub(crate) fn start_episode(
-    p: &Params,
-    scales: &Scales,
-    rng: &mut Stream,
-    target: Option<f64>,
-    row: &mut [f32],
-) -> Lane {
+/// A new episode for one environment, as a reset starts it: a [`fresh_lane`] (with the goal's
+/// target depth and objective weights, where given, instead of its own), its first sensor
+/// readings at rest and its first observation row. Used by `BatchEnv::reset_to` and by the step
+/// kernel's autoreset, so both give the same bits.
+pub(crate) fn start_episode(p: &Params, scales: &Scales, rng: &mut Stream, goal: Goal, row: &mut [f32]) -> Lane {
     let mut lane = fresh_lane(p, rng);
-    if let Some(z) = target {
+    if let Some(z) = goal.target_depth {
         lane.target_depth = z;
+    }
+    if let Some(w) = goal.weights {
+        lane.set_weights(&w);
     }
     let draws = EpisodeDraws::of(&lane);
     let truth = Truth {
@@ -170,6 +175,15 @@ pub(crate) fn start_episode(
     note_readings(p, &mut lane, &readings, false);
     write_obs(p, scales, &lane, &readings, row);
     lane
+}
+
+/// What a reset may set for one environment's new episode instead of drawing it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Goal {
+    /// Target depth (m).
+    pub target_depth: Option<f64>,
+    /// Objective weights.
+    pub weights: Option<[f64; objectives::COUNT]>,
 }
 
 /// What the observation shows: the readings (sensor mode) or the lane's true state (state mode).
@@ -204,6 +218,7 @@ pub(crate) fn measured(p: &Params, lane: &Lane, readings: &Readings) -> Measured
         readings,
         last_command: [lane.last_command1, lane.last_command2],
         depth_error_integral: lane.depth_error_integral,
+        weights: objectives::observed_weights(&lane.weights()),
     }
 }
 

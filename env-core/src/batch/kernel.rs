@@ -5,11 +5,12 @@
 // Lane loops index several arrays in step so that they vectorise.
 #![allow(clippy::needless_range_loop)]
 
-use super::episode::{measured, note_readings, start_episode, EpisodeDraws};
+use super::episode::{measured, note_readings, start_episode, EpisodeDraws, Goal};
 use super::output::{write_info, Dims, StepAccount, StepBuffers};
 use super::parallel::Chunk;
 use crate::layout::{Lane, BLOCK, BLOCK_LEN};
 use crate::model::{rk4_block_from, rk4_step_from, BlockConditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
+use crate::objectives;
 use crate::observation::{Measured, Scales};
 use crate::params::{ActionMode, Params};
 use crate::pump::{Pump, PumpState};
@@ -24,10 +25,12 @@ pub(crate) struct Kernel<'p, D: Dynamics> {
     /// RK4 steps per control step.
     pub substeps: usize,
     pub dims: Dims,
-    /// The largest per-step cost of each reward term, [depth, energy, pitch].
-    pub cost_bounds: [f64; 3],
-    /// The cost of a terminating step.
-    pub termination_cost: f64,
+    /// The largest per-step cost of each objective (SI units).
+    pub cost_bounds: [f64; objectives::COUNT],
+    /// Each objective's cost on a terminating step (SI units).
+    pub termination_costs: [f64; objectives::COUNT],
+    /// The objectives' scales (SI units).
+    pub objective_scales: [f64; objectives::COUNT],
 }
 
 impl<'p, D: Dynamics> Kernel<'p, D> {
@@ -39,11 +42,12 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
             scales: Scales::new(params),
             substeps: params.substeps(),
             dims: Dims {
-                obs_dim: crate::observation::layout(params.vehicle).len(),
+                obs_dim: crate::observation::obs_dim(params),
                 tanks: params.tanks(),
             },
-            cost_bounds: params.step_cost_bounds(),
-            termination_cost: params.termination_cost(),
+            cost_bounds: params.objective_bounds(),
+            termination_costs: params.termination_costs(),
+            objective_scales: params.objective_scales(),
         }
     }
 
@@ -147,7 +151,7 @@ fn reset_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l
         k.params,
         &k.scales,
         &mut chunk.rngs[i],
-        None,
+        Goal::default(),
         &mut out.obs[i * dim..(i + 1) * dim],
     );
     out.reward[i] = 0.0;
@@ -451,23 +455,40 @@ fn finish_lane<D: Dynamics>(k: &Kernel<'_, D>, lane: &mut Lane, normals: &[f64; 
     let readings = sensors::read_with(normals, &p.sensors, draws.noise_scale, &draws.biases, &truth);
     note_readings(p, lane, &readings, true);
     let terminated = fault || s[Z] >= p.episode.crush_depth || s[THETA].abs() >= p.episode.pitch_limit;
-    let rw = &p.reward;
-    let b = &k.cost_bounds;
-    // Each term at most its bound, so that the termination cost outweighs any survivor's
-    // episode (docs/model.md section 12); with the defaults the bounds never bind before the
-    // terminating step.
-    let terms = [
-        (rw.depth_weight * (s[Z] - lane.target_depth).abs() / rw.depth_scale).min(b[0]),
-        (rw.energy_weight * energy / rw.energy_scale).min(b[1]),
-        (rw.pitch_weight * s[THETA].abs() / rw.pitch_scale).min(b[2]),
-        if terminated { k.termination_cost } else { 0.0 },
-    ];
+    // The objectives' costs (docs/model.md section 12), each at most its bound, so that the
+    // termination cost outweighs any survivor's episode in every objective; the bounds never
+    // bind before the terminating step.
+    let band = p.reward.arrival_band;
+    let depth_error = s[Z] - lane.target_depth;
+    let arrived = objectives::arrived(lane.arrived != 0.0, depth_error, band);
+    lane.arrived = if arrived { 1.0 } else { 0.0 };
+    let mut costs = objectives::step_costs(
+        arrived,
+        depth_error,
+        energy,
+        band,
+        p.timing.control_period,
+        &k.cost_bounds,
+    );
+    if terminated {
+        for (c, t) in costs.iter_mut().zip(k.termination_costs) {
+            *c += t;
+        }
+    }
+    let scaled = objectives::scaled(&costs, &k.objective_scales);
+    let weights = lane.weights();
+    let termination = if terminated {
+        objectives::weighted(&weights, &objectives::scaled(&k.termination_costs, &k.objective_scales))
+    } else {
+        0.0
+    };
     Row {
         readings,
-        reward: -(((terms[0] + terms[1]) + terms[2]) + terms[3]),
+        reward: -objectives::weighted(&weights, &scaled),
         account: StepAccount {
             energy,
-            reward_terms: terms,
+            vector_reward: scaled.map(|x| -x),
+            termination,
         },
         terminated,
         truncated: lane.time >= p.episode.max_time - 1e-9,

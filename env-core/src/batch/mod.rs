@@ -15,24 +15,37 @@ pub mod output;
 mod parallel;
 
 pub use dispatch::{force_portable_kernel, simd, Simd};
-pub use output::{Dims, InfoColumn, StepBuffers, StepOutput, Width, INFO_KEYS, INFO_WIDTHS, PER_TANK_KEYS};
+pub use output::{
+    Dims, InfoColumn, StepBuffers, StepOutput, Width, INFO_KEYS, INFO_WIDTHS, PER_OBJECTIVE_KEYS, PER_TANK_KEYS,
+};
 
 use crate::auv::Auv;
 use crate::buoy::Buoy;
 use crate::error::{Error, Result};
 use crate::layout::{blocks_for, Field, Lane, BLOCK, BLOCK_LEN};
 use crate::model::{State, M1, M2, Q, THETA, Z};
+use crate::objectives;
 use crate::observation::{self, Scales};
-use crate::params::{Params, Vehicle};
+use crate::params::{Params, Preference, Vehicle};
 use crate::pump::Pump;
 use crate::rng::{self, Stream};
-use episode::start_episode;
+use episode::{start_episode, Goal};
 use kernel::Kernel;
 use output::{write_info, StepAccount};
 use parallel::Chunk;
 use serde::{Deserialize, Serialize};
 
 pub use observation::{AUV_OBS_DIM, BUOY_OBS_DIM};
+
+/// What a reset may set per environment instead of drawing it ([`BatchEnv::reset_with`]):
+/// `None` for a whole list, or per environment, leaves the draw.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Goals<'a> {
+    /// Target depths (m).
+    pub target_depths: Option<&'a [Option<f64>]>,
+    /// Objective weights.
+    pub weights: Option<&'a [Option<[f64; objectives::COUNT]>]>,
+}
 
 /// The plant behind a batch.
 #[derive(Debug, Clone, PartialEq)]
@@ -158,7 +171,7 @@ impl BatchEnv {
         self.params.tanks()
     }
     pub fn obs_dim(&self) -> usize {
-        observation::layout(self.params.vehicle).len()
+        observation::obs_dim(&self.params)
     }
     /// The per-environment widths of the outputs.
     pub fn dims(&self) -> Dims {
@@ -313,8 +326,26 @@ impl BatchEnv {
         targets: Option<&[Option<f64>]>,
         obs: &mut [f32],
     ) -> Result<()> {
+        let goals = Goals {
+            target_depths: targets,
+            weights: None,
+        };
+        self.reset_with(mask, seeds, &goals, obs)
+    }
+
+    /// [`BatchEnv::reset_to`] with objective weights too: `goals.weights[i] = Some(w)` sets
+    /// environment i's weights for the new episode (finite, non-negative, not all zero; only
+    /// with `reward.preference = "simplex"`, where the observation shows them). Draws are made
+    /// as without the goals. Nothing changes if a goal is refused.
+    pub fn reset_with(
+        &mut self,
+        mask: &[bool],
+        seeds: &[Option<u64>],
+        goals: &Goals<'_>,
+        obs: &mut [f32],
+    ) -> Result<()> {
         let n = self.num_envs;
-        if let Some(targets) = targets {
+        if let Some(targets) = goals.target_depths {
             if targets.len() != n {
                 return Err(Error::Shape {
                     name: "target_depth".into(),
@@ -334,6 +365,33 @@ impl BatchEnv {
                             ),
                         });
                     }
+                }
+            }
+        }
+        if let Some(weights) = goals.weights {
+            if weights.len() != n {
+                return Err(Error::Shape {
+                    name: "weights".into(),
+                    expected: n.to_string(),
+                    got: weights.len().to_string(),
+                });
+            }
+            for (i, w) in weights.iter().enumerate() {
+                if let Some(w) = w {
+                    if self.params.reward.preference != Preference::Simplex {
+                        return Err(Error::InvalidOption {
+                            name: "weights".into(),
+                            message: "objective weights per episode need reward.preference = \"simplex\" \
+                                      (the observation shows them then); with \"fixed\" set reward.weights"
+                                .into(),
+                        });
+                    }
+                    objectives::check_weights(&format!("weights of environment {i}"), w).map_err(|e| {
+                        Error::InvalidOption {
+                            name: "weights".into(),
+                            message: e.to_string(),
+                        }
+                    })?;
                 }
             }
         }
@@ -367,12 +425,15 @@ impl BatchEnv {
             if let Some(seed) = seeds[i] {
                 self.rngs[i] = rng::stream(seed);
             }
-            let target = targets.and_then(|t| t[i]);
+            let goal = Goal {
+                target_depth: goals.target_depths.and_then(|t| t[i]),
+                weights: goals.weights.and_then(|w| w[i]),
+            };
             let lane = start_episode(
                 &self.params,
                 &scales,
                 &mut self.rngs[i],
-                target,
+                goal,
                 &mut obs[i * dim..(i + 1) * dim],
             );
             self.store_lane(i, &lane);

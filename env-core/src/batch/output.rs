@@ -15,6 +15,8 @@ pub enum Width {
     Tank,
     /// One observation row (`obs_dim`).
     Obs,
+    /// One per objective ([`crate::objectives::COUNT`]).
+    Objective,
 }
 
 /// The per-environment widths of a batch.
@@ -31,6 +33,7 @@ impl Dims {
             Width::Env => 1,
             Width::Tank => self.tanks,
             Width::Obs => self.obs_dim,
+            Width::Objective => crate::objectives::COUNT,
         }
     }
 }
@@ -166,12 +169,18 @@ step_outputs! {
         step_energy: Env;
         /// True depth minus target depth (m).
         depth_error: Env;
-        /// The reward's four terms (each >= 0; reward = -(sum)): depth, energy, pitch and, on
-        /// the step that terminates the episode, the termination cost.
-        reward_depth: Env;
-        reward_energy: Env;
-        reward_pitch: Env;
+        /// The vector reward: minus each objective's cost over its scale, in
+        /// [`crate::objectives::NAMES`] order (termination costs included); `reward` is its
+        /// sum weighted by `reward_weights`.
+        vector_reward: Objective;
+        /// The episode's objective weights.
+        reward_weights: Objective;
+        /// The scalar cost of termination on the step that terminates the episode (its
+        /// weighted sum over the objectives), 0 on other steps.
         reward_termination: Env;
+        /// 1 once the true depth has been within `reward.arrival_band` of the target this
+        /// episode (the hover error counts from then on), else 0.
+        arrived: Env;
         /// Payload mass released so far in the episode (kg; 0 before the release or with no
         /// payload), so that a trace can mark the event.
         payload_released: Env;
@@ -181,13 +190,18 @@ step_outputs! {
 /// The info keys that hold one value per tank.
 pub const PER_TANK_KEYS: [&str; 2] = ["ballast", "pump_flow"];
 
+/// The info keys that hold one value per objective.
+pub const PER_OBJECTIVE_KEYS: [&str; 2] = ["vector_reward", "reward_weights"];
+
 /// What a step adds to the lane's state for its info row.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct StepAccount {
     /// Pump energy of the step (J).
     pub energy: f64,
-    /// The reward's four terms (depth, energy, pitch, termination).
-    pub reward_terms: [f64; 4],
+    /// The vector reward (each entry <= 0).
+    pub vector_reward: [f64; crate::objectives::COUNT],
+    /// The scalar termination cost (0 unless the step terminated).
+    pub termination: f64,
 }
 
 /// Write environment i's info row from its lane (the true state after the step, or after a
@@ -206,10 +220,13 @@ pub(crate) fn write_info(out: &mut StepBuffers<'_>, i: usize, tanks: usize, ln: 
     }
     out.step_energy[i] = account.energy;
     out.depth_error[i] = ln.depth - ln.target_depth;
-    out.reward_depth[i] = account.reward_terms[0];
-    out.reward_energy[i] = account.reward_terms[1];
-    out.reward_pitch[i] = account.reward_terms[2];
-    out.reward_termination[i] = account.reward_terms[3];
+    let weights = ln.weights();
+    for j in 0..crate::objectives::COUNT {
+        out.vector_reward[i * crate::objectives::COUNT + j] = account.vector_reward[j];
+        out.reward_weights[i * crate::objectives::COUNT + j] = weights[j];
+    }
+    out.reward_termination[i] = account.termination;
+    out.arrived[i] = ln.arrived;
     out.payload_released[i] = EpisodeDraws::released_mass(ln.payload_mass, ln.payload_time, ln.time);
 }
 
@@ -226,5 +243,12 @@ mod tests {
             .map(|(k, _)| *k)
             .collect();
         assert_eq!(tank, PER_TANK_KEYS);
+        let objective: Vec<_> = INFO_KEYS
+            .iter()
+            .zip(INFO_WIDTHS)
+            .filter(|(_, w)| *w == Width::Objective)
+            .map(|(k, _)| *k)
+            .collect();
+        assert_eq!(objective, PER_OBJECTIVE_KEYS);
     }
 }
