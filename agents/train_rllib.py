@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Train PPO with Ray RLlib (new API stack) on VBSHover-v0, the native vector env in each runner.
+"""Train PPO with Ray RLlib (new API stack) on VBSHover-v1, the native vector env in each runner.
 
     .venv-rllib/bin/python agents/train_rllib.py --iterations 2 --num-env-runners 2 --envs-per-runner 64 --json out.json
 
@@ -45,7 +45,7 @@ def _num(x: Any) -> float | None:
 def _parse(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--config", default=None, help="hyperparameter YAML (default: the packaged configs/rllib_ppo.yaml)")
-    p.add_argument("--env", default="VBSHover-v0", help="env id, a key of the YAML (default VBSHover-v0)")
+    p.add_argument("--env", default="VBSHover-v1", help="env id, a key of the YAML (default VBSHover-v1)")
     p.add_argument("--iterations", type=int, default=None, help="training iterations (algo.train() calls)")
     p.add_argument("--num-env-runners", type=int, default=None, help="remote env runners (Ray actors)")
     p.add_argument("--envs-per-runner", type=int, default=None, help="vehicles in each runner's native vector env")

@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Train PPO or SAC (Stable-Baselines3) on VBSHover-v0 over the native batch.
+"""Train PPO or SAC (Stable-Baselines3) on VBSHover-v1 over the native batch.
 
     python agents/train_sb3.py --algo ppo --config agents/configs/ppo.yaml --out runs/ppo --seed 0
     python agents/train_sb3.py --algo sac --config agents/configs/sac.yaml --timesteps 2e5

@@ -1,10 +1,10 @@
 #!/usr/bin/env python
-"""Train PPO with torchrl on VBSHover-v0: GymWrapper over the native vector env.
+"""Train PPO with torchrl on VBSHover-v1: GymWrapper over the native vector env.
 
     python agents/train_torchrl.py --config agents/configs/torchrl_ppo.yaml --out runs/torchrl --seed 0
 
 The implementation is :mod:`vbs_gym.tools.train_torchrl` (torchrl's ``Collector``, ``GAE``,
-``ClipPPOLoss`` over ``GymWrapper(gym.make_vec("VBSHover-v0", ...))``). Writes OUT/policy.pt
+``ClipPPOLoss`` over ``GymWrapper(gym.make_vec("VBSHover-v1", ...))``). Writes OUT/policy.pt
 (a deterministic module that ``vbs-gym eval --policy OUT/policy.pt`` runs), OUT/checkpoint.pt,
 OUT/eval.jsonl, OUT/run.json and TensorBoard scalars in OUT/tb.
 """

@@ -23,7 +23,7 @@ def main(episodes: int = 16) -> None:
     for spec in POLICIES:
         cells = []
         for scenario in SCENARIOS:
-            envs = gym.make_vec("VBSHover-v0", num_envs=episodes, **scenario_kwargs(scenario))
+            envs = gym.make_vec("VBSHover-v1", num_envs=episodes, **scenario_kwargs(scenario))
             _, make = policy_factory(spec)
             policy = make(envs)
             obs, _ = envs.reset(seed=0)

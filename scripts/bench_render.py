@@ -84,7 +84,7 @@ def main(argv=None) -> int:
     except Exception as e:  # noqa: BLE001
         print(f"env.render() not timed: vbs_gym is not importable ({e})")
         return 0
-    for env_id in ("VBSHover-v0", "VBSBuoy-v0"):
+    for env_id in ("VBSHover-v1", "VBSBuoy-v1"):
         env = gym.make(env_id, render_mode="rgb_array")
         env.reset(seed=0)
         a = np.full(env.action_space.shape, 0.3, np.float32)

@@ -4,7 +4,7 @@
     .venv/bin/python scripts/make_images.py --out DIR  # elsewhere
 
 Needs the built package (``maturin develop --release``) and matplotlib.  It runs
-one noise-free ``VBSHover-v0`` episode to a 60 m target through the example
+one noise-free ``VBSHover-v1`` episode to a 60 m target through the example
 pycnocline of docs/model.md section 7 (1.5 kg/m^3 across 40 +- 10 m), under
 ``vbs_gym.baselines.LQR``: the digital LQR of docs/model.md section 10 (the paper's
 eq. 38 weights on the linearisation at the target, zero-order hold at the 1 s
@@ -41,7 +41,7 @@ def main(argv=None) -> int:
 
     params = {"water": {"pycnocline": PYCNOCLINE}}
     env = gym.make(
-        "VBSHover-v0",
+        "VBSHover-v1",
         render_mode="rgb_array",
         params=params,
         target_depth=args.target,
@@ -88,7 +88,7 @@ def main(argv=None) -> int:
     plot.episode(
         trace,
         path=args.out / "trace.png",
-        title=f"VBSHover-v0: digital LQR (eq. 38 weights) to {args.target:g} m through a pycnocline, noise-free",
+        title=f"VBSHover-v1: digital LQR (eq. 38 weights) to {args.target:g} m through a pycnocline, noise-free",
     )
     z = trace["depth"]
     print(f"wrote {args.out / 'frame.png'} and {args.out / 'trace.png'}")

@@ -84,7 +84,7 @@ def torchrl_run(rollouts: int, step: float) -> dict:
 
     with open(default_config("torchrl_ppo")) as f:
         cfg = yaml.safe_load(f)
-    hp = cfg["VBSHover-v0"]
+    hp = cfg["VBSHover-v1"]
     hp["env_kwargs"] = {**(hp.get("env_kwargs") or {}), **physics(step)}
     hp["eval_freq"] = 0
     steps = rollouts * int(float(hp["frames_per_batch"]))

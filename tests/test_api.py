@@ -19,7 +19,7 @@ def test_make_without_prior_import():
     code = (
         "import gymnasium as gym, sys\n"
         "assert 'vbs_gym' not in sys.modules\n"
-        "env = gym.make('vbs_gym:VBSHover-v0')\n"
+        "env = gym.make('vbs_gym:VBSHover-v1')\n"
         "obs, info = env.reset(seed=0)\n"
         "print(obs.shape, env.unwrapped.max_episode_steps)\n"
     )
@@ -29,15 +29,15 @@ def test_make_without_prior_import():
 
 
 def test_spaces_and_registration():
-    env = gym.make("VBSHover-v0")
+    env = gym.make("VBSHover-v1")
     assert env.action_space == gym.spaces.Box(-1, 1, (2,), np.float32)
     assert env.observation_space == gym.spaces.Box(-1, 1, (14,), np.float32)
     assert np.isfinite(env.observation_space.low).all() and np.isfinite(env.observation_space.high).all()
-    buoy = gym.make("VBSBuoy-v0")
+    buoy = gym.make("VBSBuoy-v1")
     assert buoy.action_space == gym.spaces.Box(-1, 1, (1,), np.float32)
     assert buoy.observation_space.shape == (9,)
     # No registered TimeLimit: the env truncates itself at its parameters' episode.max_time.
-    assert gym.spec("VBSHover-v0").max_episode_steps is None
+    assert gym.spec("VBSHover-v1").max_episode_steps is None
     assert env.unwrapped.max_episode_steps == 1200
     assert buoy.unwrapped.max_episode_steps == 300
     for cls in (VBSHoverEnv, VBSBuoyEnv, VBSHoverVectorEnv, VBSBuoyVectorEnv):

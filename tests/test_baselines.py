@@ -238,7 +238,7 @@ def test_lqr_gain_is_the_applied_2x6_gain():
 
 
 def test_policies_are_batched_and_reset_per_environment():
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=4)
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=4)
     for cls in (LQR, LQG, PID):
         pol = cls(envs)
         assert pol.num_envs == 4
@@ -262,7 +262,7 @@ def test_policies_are_batched_and_reset_per_environment():
 def test_lqg_state_is_per_environment():
     # Two copies of the same environment stepped in one batch, one of them reset midway:
     # the untouched one must follow exactly the trajectory it has alone.
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=2)
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=2)
     pol = LQG(envs)
     obs, _ = envs.reset(seed=[5, 5])
     a_trace = []
@@ -272,7 +272,7 @@ def test_lqg_state_is_per_environment():
         a = pol(obs)
         a_trace.append(a.copy())
         obs, *_ = envs.step(a)
-    env1 = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1)
+    env1 = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=1)
     pol1 = LQG(env1)
     obs1, _ = env1.reset(seed=5)
     for k in range(400):
@@ -288,7 +288,7 @@ def test_lqg_state_is_per_environment():
 def test_construction_from_kwargs_env_and_make():
     p = LQR(target_depth=30.0, sensor_noise=False, num_envs=3)
     assert p.num_envs == 3 and p.design["target_depth"] == 30.0
-    env = gym.make("vbs_gym:VBSHover-v0", target_depth=40.0)
+    env = gym.make("vbs_gym:VBSHover-v1", target_depth=40.0)
     q = LQG(env)
     assert q.num_envs == 1 and q.design["target_depth"] == 40.0
     assert make("pid", env).num_envs == 1
@@ -302,12 +302,12 @@ def test_construction_from_kwargs_env_and_make():
         PID(gains={"depth_kq": 1.0})
     assert PID(gains={"depth_kp": 0.3}).gains["depth_kp"] == 0.3
     with pytest.raises(vbs_gym.OptionError):
-        LQR(gym.make("vbs_gym:VBSBuoy-v0"))
+        LQR(gym.make("vbs_gym:VBSBuoy-v1"))
     env.close()
 
 
 def dive(policy_cls, steps=1200, **kw):
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1, sensor_noise=False)
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=1, sensor_noise=False)
     pol = policy_cls(envs, **kw)
     obs, info = envs.reset(seed=0)
     depth = []
@@ -341,7 +341,7 @@ def test_reset_on_the_autoreset_step_restarts_the_policy_cleanly():
     # The docstring's loop: with next-step autoreset, resetting the policy on the step that
     # reset the env makes the second episode's commands those of a fresh policy and env.
     steps = 40
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1, max_episode_steps=steps)
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=1, max_episode_steps=steps)
     pol = LQG(envs)
     obs, _ = envs.reset(seed=3)
     restarted = np.zeros(1, dtype=bool)
@@ -354,7 +354,7 @@ def test_reset_on_the_autoreset_step_restarts_the_policy_cleanly():
         pol.reset(restarted)
         restarted = term | trunc
     # The fresh run: the second episode continues env 0's stream (no new seed).
-    fresh_env = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1, max_episode_steps=steps)
+    fresh_env = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=1, max_episode_steps=steps)
     fresh = LQG(fresh_env)
     fobs, _ = fresh_env.reset(seed=3)
     for _ in range(steps):

@@ -147,7 +147,7 @@ def test_bad_seeds():
         ({"vbs": {"tank_capacity": "big"}}, "vbs.tank_capacity"),
         ({"timing": {"physics_step": 0.3}}, "timing.physics_step"),
         ({"colour": "red"}, "colour"),
-        ({"vehicle": "buoy"}, "VBSBuoy-v0"),
+        ({"vehicle": "buoy"}, "VBSBuoy-v1"),
         ({"episode": {"target_depth": 500.0}}, "episode.target_depth"),
     ],
 )
@@ -190,7 +190,7 @@ def test_unknown_keyword():
     with pytest.raises(UnknownArgumentError, match="Did you mean 'target_depth'"):
         VBSHoverEnv(target_dept=30.0)
     with pytest.raises(TypeError, match="sensor_nois"):
-        gym.make("VBSHover-v0", sensor_nois=False)
+        gym.make("VBSHover-v1", sensor_nois=False)
     with pytest.raises(UnknownArgumentError, match="num_envs"):
         VBSHoverVectorEnv(2, num_env=3)
     with pytest.raises(UnknownArgumentError, match="sea"):

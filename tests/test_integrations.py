@@ -150,7 +150,7 @@ def test_torchrl_gym_wrapper(mode):
     from torchrl.envs import GymWrapper
     from torchrl.envs.utils import check_env_specs
 
-    env = GymWrapper(gym.make_vec("VBSHover-v0", num_envs=4, autoreset_mode=mode, max_episode_steps=30))
+    env = GymWrapper(gym.make_vec("VBSHover-v1", num_envs=4, autoreset_mode=mode, max_episode_steps=30))
     assert env.batch_size == (4,)
     check_env_specs(env)
     td = env.rollout(100, break_when_any_done=False)

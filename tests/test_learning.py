@@ -33,7 +33,7 @@ def _discounted(rewards, gamma):
 
 def _lqr_episode(crash_after: int | None, seed: int = 3):
     """The paper's LQR on the default env; from step `crash_after` on, full flooding instead."""
-    env = gym.make("VBSHover-v0")
+    env = gym.make("VBSHover-v1")
     pol = LQR(env)
     obs, _ = env.reset(seed=seed)
     pol.reset()
@@ -68,7 +68,7 @@ def test_the_termination_cost_follows_the_episode_length_and_can_be_set():
     assert short.config.params["episode"]["max_time"] == 600.0
     bounds = _core.step_cost_bounds(json.dumps(short.config.params), "auv")
     assert _core.termination_cost(json.dumps(short.config.params), "auv") == pytest.approx(601 * sum(bounds))
-    env = gym.make("VBSHover-v0", params={"reward": {"termination_cost": 50.0}}, sensor_noise=False)
+    env = gym.make("VBSHover-v1", params={"reward": {"termination_cost": 50.0}}, sensor_noise=False)
     env.reset(seed=0)
     for _ in range(400):
         _, r, term, trunc, info = env.step(np.ones(2, np.float32))
@@ -77,11 +77,11 @@ def test_the_termination_cost_follows_the_episode_length_and_can_be_set():
     assert term and info["reward_termination"] == 50.0
     assert r == pytest.approx(-(info["reward_depth"] + info["reward_energy"] + info["reward_pitch"] + 50.0))
     with pytest.raises(vbs_gym.ParameterError, match="reward.termination_cost"):
-        gym.make("VBSHover-v0", params={"reward": {"termination_cost": -1.0}})
+        gym.make("VBSHover-v1", params={"reward": {"termination_cost": -1.0}})
 
 
 def test_the_pitch_limit_ends_the_episode_like_a_crash():
-    env = gym.make("VBSHover-v0", sensor_noise=False)
+    env = gym.make("VBSHover-v1", sensor_noise=False)
     env.reset(seed=0)
     for _ in range(600):
         _, r, term, trunc, info = env.step(np.array([1.0, -1.0], np.float32))
@@ -90,7 +90,7 @@ def test_the_pitch_limit_ends_the_episode_like_a_crash():
     assert term and abs(info["pitch"]) >= math.radians(30) and info["depth"] < 100
     assert info["reward_termination"] > 1e4
     with pytest.raises(vbs_gym.ParameterError, match="episode.pitch_limit"):
-        gym.make("VBSHover-v0", params={"episode": {"pitch_limit": 0.0}})
+        gym.make("VBSHover-v1", params={"episode": {"pitch_limit": 0.0}})
 
 
 def test_the_classical_baselines_never_terminate_in_the_nominal_and_disturbed_scenarios():
@@ -100,7 +100,7 @@ def test_the_classical_baselines_never_terminate_in_the_nominal_and_disturbed_sc
     from vbs_gym.evaluation.scenarios import scenario_kwargs
 
     for scenario in ("nominal", "payload_release", "internal_wave", "targets_10_60"):
-        envs = gym.make_vec("VBSHover-v0", num_envs=4, **scenario_kwargs(scenario))
+        envs = gym.make_vec("VBSHover-v1", num_envs=4, **scenario_kwargs(scenario))
         for spec in ("lqr", "pid", "lqg_tuned"):
             _, make = policy_factory(spec)
             pol = make(envs)
@@ -133,7 +133,7 @@ def test_the_observation_layout_keeps_the_measured_prefix_and_adds_the_learning_
 
 def test_the_learning_entries_by_hand_in_state_mode():
     """In state mode the entries come from the true state: check them against the info."""
-    env = gym.make("VBSHover-v0", obs_mode="state", target_depth=2.0)
+    env = gym.make("VBSHover-v1", obs_mode="state", target_depth=2.0)
     obs, _ = env.reset(seed=1)
     idx = {n: i for i, n in enumerate(_core.AUV_OBS_NAMES)}
     integral = 0.0
@@ -152,7 +152,7 @@ def test_the_learning_entries_by_hand_in_state_mode():
 
 @pytest.mark.parametrize("mode", ["ballast", "heave_trim"])
 def test_set_point_modes_track_through_gym_make(mode):
-    env = gym.make("VBSHover-v0", action_mode=mode, sensor_noise=False, target_depth=0.0)
+    env = gym.make("VBSHover-v1", action_mode=mode, sensor_noise=False, target_depth=0.0)
     env.reset(seed=0)
     a = np.array([0.4, 0.4] if mode == "ballast" else [0.4, 0.0], np.float32)
     for _ in range(40):
@@ -163,7 +163,7 @@ def test_set_point_modes_track_through_gym_make(mode):
 
 def test_the_setpoint_exponent_cubes_the_set_points():
     """setpoint_exponent=3: heave and trim set-points sign(a)|a|^3, summed per tank."""
-    env = gym.make("VBSHover-v0", action_mode="heave_trim", setpoint_exponent=3, sensor_noise=False, target_depth=0.0)
+    env = gym.make("VBSHover-v1", action_mode="heave_trim", setpoint_exponent=3, sensor_noise=False, target_depth=0.0)
     env.reset(seed=0)
     a = np.array([0.9, -0.5], np.float32)
     for _ in range(60):
@@ -175,7 +175,7 @@ def test_the_setpoint_exponent_cubes_the_set_points():
     # The observation's last command is the action as given, not the shaped set-point.
     assert obs[idx["last_command1"]] == a[0] and obs[idx["last_command2"]] == a[1]
     # The vector env takes the same keyword and gives the same bits.
-    venv = gym.make_vec("VBSHover-v0", num_envs=2, action_mode="heave_trim",
+    venv = gym.make_vec("VBSHover-v1", num_envs=2, action_mode="heave_trim",
                         setpoint_exponent=3, sensor_noise=False, target_depth=0.0)
     venv.reset(seed=0)
     for _ in range(60):
@@ -192,14 +192,14 @@ def test_the_setpoint_exponent_cubes_the_set_points():
 ])
 def test_setpoint_exponent_errors_are_clear(kwargs, match):
     with pytest.raises(vbs_gym.ParameterError, match=match):
-        gym.make("VBSHover-v0", **kwargs)
+        gym.make("VBSHover-v1", **kwargs)
 
 
 def test_the_command_weight_smooths_the_observed_command_in_both_env_kinds():
     """params action.command_weight w: the command in effect c = c + w (a - c), observed."""
     params = {"action": {"command_weight": 0.5}}
-    env = gym.make("VBSHover-v0", action_mode="heave_trim", setpoint_exponent=3, sensor_noise=False, params=params)
-    venv = gym.make_vec("VBSHover-v0", num_envs=3, action_mode="heave_trim", setpoint_exponent=3,
+    env = gym.make("VBSHover-v1", action_mode="heave_trim", setpoint_exponent=3, sensor_noise=False, params=params)
+    venv = gym.make_vec("VBSHover-v1", num_envs=3, action_mode="heave_trim", setpoint_exponent=3,
                         sensor_noise=False, params=params)
     env.reset(seed=0)
     venv.reset(seed=0)
@@ -217,15 +217,15 @@ def test_the_command_weight_smooths_the_observed_command_in_both_env_kinds():
 @pytest.mark.parametrize("weight", [0.0, 1.5, float("nan"), "0.3"])
 def test_command_weight_errors_are_clear(weight):
     with pytest.raises(vbs_gym.ParameterError, match=r"action\.command_weight"):
-        gym.make("VBSHover-v0", params={"action": {"command_weight": weight}})
+        gym.make("VBSHover-v1", params={"action": {"command_weight": weight}})
 
 
 def test_action_mode_errors_are_clear_and_the_baselines_refuse_set_points():
     with pytest.raises(vbs_gym.ParameterError, match="did you mean 'ballast'"):
-        gym.make("VBSHover-v0", action_mode="balast")
+        gym.make("VBSHover-v1", action_mode="balast")
     with pytest.raises(vbs_gym.ParameterError, match="two tanks"):
-        gym.make("VBSBuoy-v0", action_mode="heave_trim")
-    buoy = gym.make("VBSBuoy-v0", action_mode="ballast")
+        gym.make("VBSBuoy-v1", action_mode="heave_trim")
+    buoy = gym.make("VBSBuoy-v1", action_mode="ballast")
     assert buoy.action_space.shape == (1,)
     with pytest.raises(vbs_gym.OptionError, match="action_mode='flow'"):
         LQR(action_mode="ballast")
@@ -278,7 +278,7 @@ def test_a_policy_carries_its_observation_and_action_parameters(tmp_path):
     merged = policy_kwargs_over(scenario_kwargs("pycnocline"), kw)
     assert merged["params"]["water"]["pycnocline"]["enabled"] is True
     assert merged["params"]["action"]["ballast_gain"] == 0.25 and merged["action_mode"] == "heave_trim"
-    env = gym.make_vec("VBSHover-v0", num_envs=1, **merged)
+    env = gym.make_vec("VBSHover-v1", num_envs=1, **merged)
     assert env.params["action"]["ballast_gain"] == 0.25 and env.params["water"]["pycnocline"]["enabled"]
     env.close()
     with pytest.raises(vbs_gym.OptionError, match="only the sections"):

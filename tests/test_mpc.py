@@ -24,7 +24,7 @@ def _obs(depth, target=60.0, ballast=(0.0, 0.0), **state):
 
 
 def test_reaches_the_target_noise_free():
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=2, sensor_noise=False, max_episode_steps=500)
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=2, sensor_noise=False, max_episode_steps=500)
     pol = MPC(envs)
     obs, _ = envs.reset(seed=0)
     pol.reset()

@@ -26,7 +26,7 @@ def _continue(a, b, actions):
     [
         lambda: VBSHoverEnv(target_depth=(10.0, 50.0)),
         lambda: VBSBuoyEnv(),
-        lambda: gym.make("VBSHover-v0", params={"water": {"current": {"enabled": True}}}),
+        lambda: gym.make("VBSHover-v1", params={"water": {"current": {"enabled": True}}}),
     ],
     ids=["hover", "buoy", "make-with-current"],
 )

@@ -166,9 +166,9 @@ def _gym_with_vbs():
 def test_record_from_the_env(vector, tmp_path):
     gym = _gym_with_vbs()
     if vector:
-        env = gym.make_vec("VBSHover-v0", num_envs=2, max_episode_steps=25)
+        env = gym.make_vec("VBSHover-v1", num_envs=2, max_episode_steps=25)
     else:
-        env = gym.make("VBSHover-v0", max_episode_steps=25)
+        env = gym.make("VBSHover-v1", max_episode_steps=25)
     tr = plot.record(env, lambda obs: np.full(obs.shape[:-1] + (2,), 0.5, np.float32), steps=100, seed=3)
     env.close()
     assert len(tr["time"]) == 25  # stops at the truncation

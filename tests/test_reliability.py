@@ -102,7 +102,7 @@ def test_single_env_raise(make):
     if make == "class":
         env = VBSHoverEnv(params=UNSTABLE, on_non_finite="raise")
     else:
-        env = gym.make("vbs_gym:VBSHover-v0", params=UNSTABLE, on_non_finite="raise")
+        env = gym.make("vbs_gym:VBSHover-v1", params=UNSTABLE, on_non_finite="raise")
     env.reset(seed=0)
     with pytest.raises(NonFinitePhysicsError, match="non-finite") as e:
         for _ in range(10):
@@ -172,7 +172,7 @@ def test_vector_env_flag_matches_sync_vector_env(mode):
 
 
 def test_vector_env_raise_through_make_vec():
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=2, params=UNSTABLE, on_non_finite="raise")
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=2, params=UNSTABLE, on_non_finite="raise")
     envs.reset(seed=0)
     actions = np.array([[1.0, 1.0], [0.0, 0.0]], np.float32)
     with pytest.raises(NonFinitePhysicsError, match=r"environments \[0\]"):

@@ -319,7 +319,7 @@ def test_close_up_draws_the_hull_of_the_parameters(length, diameter):
 
 # ----------------------------------------------------------------------------
 # the environments' render modes (need the built extension and the env classes)
-ENV_IDS = ["VBSHover-v0", "VBSBuoy-v0", "VBSBuoySea-v0"]
+ENV_IDS = ["VBSHover-v1", "VBSBuoy-v1", "VBSBuoySea-v1"]
 
 
 def _env_renders(env_id: str) -> str | None:
@@ -428,7 +428,7 @@ def assert_playable_mp4(folder: Path, frames: int):
 
 def test_env_record_video_of_an_lqr_episode(tmp_path):
     """The issue's case: a playable MP4 of an LQR dive (the first 120 s)."""
-    _needs_render("VBSHover-v0")
+    _needs_render("VBSHover-v1")
     pytest.importorskip("moviepy")
     try:
         from vbs_gym.baselines import LQR
@@ -437,7 +437,7 @@ def test_env_record_video_of_an_lqr_episode(tmp_path):
     import gymnasium as gym
     from gymnasium.wrappers import RecordVideo
 
-    env = gym.make("VBSHover-v0", render_mode="rgb_array", sensor_noise=False, max_episode_steps=120)
+    env = gym.make("VBSHover-v1", render_mode="rgb_array", sensor_noise=False, max_episode_steps=120)
     policy = LQR(env)
     env = RecordVideo(env, str(tmp_path / "videos"), episode_trigger=lambda e: True, disable_logger=True)
     obs, _ = env.reset(seed=0)
@@ -474,10 +474,10 @@ def test_env_human_mode_smoke(env_id, monkeypatch):
 
 
 def test_vector_env_renders_one_frame_per_environment():
-    _needs_render("VBSHover-v0")
+    _needs_render("VBSHover-v1")
     import gymnasium as gym
 
-    envs = gym.make_vec("VBSHover-v0", num_envs=3, render_mode="rgb_array", target_depth=(20.0, 80.0))
+    envs = gym.make_vec("VBSHover-v1", num_envs=3, render_mode="rgb_array", target_depth=(20.0, 80.0))
     envs.reset(seed=5)
     for _ in range(10):
         envs.step(np.full((3, 2), 0.7, np.float32))
@@ -492,11 +492,11 @@ def test_vector_env_renders_one_frame_per_environment():
 
 def test_env_renders_the_hull_it_was_made_with():
     """The env's renderer takes the vehicle's outline from the env's parameters."""
-    _needs_render("VBSHover-v0")
+    _needs_render("VBSHover-v1")
     import gymnasium as gym
 
     hull = {"length": 4.0, "nose_length": 0.8, "mid_length": 2.2, "tail_length": 1.0, "max_diameter": 0.4}
-    env = gym.make("VBSHover-v0", render_mode="rgb_array", params={"hull": hull})
+    env = gym.make("VBSHover-v1", render_mode="rgb_array", params={"hull": hull})
     env.reset(seed=0)
     frame = env.render()
     r = env.unwrapped._renderer

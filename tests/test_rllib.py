@@ -42,7 +42,7 @@ def test_import_vbs_gym_does_not_import_ray_module():
     assert out == ["False", "False"]
 
 
-@pytest.mark.parametrize("env_id, cls", [("VBSHover-v0", VBSHoverVectorEnv), ("VBSBuoy-v0", VBSBuoyVectorEnv)])
+@pytest.mark.parametrize("env_id, cls", [("VBSHover-v1", VBSHoverVectorEnv), ("VBSBuoy-v1", VBSBuoyVectorEnv)])
 def test_env_runner_builds_the_native_vector_env(env_id, cls):
     runner = _env_runner(env_id, 8, max_episode_steps=5, sensor_noise=True)
     try:
@@ -60,9 +60,9 @@ def test_env_runner_builds_the_native_vector_env(env_id, cls):
 
 
 def test_make_env_single_and_vector():
-    single = vbs_rllib.make_env("VBSHover-v0", {"sensor_noise": True})
+    single = vbs_rllib.make_env("VBSHover-v1", {"sensor_noise": True})
     assert type(single.unwrapped).__name__ == "VBSHoverEnv"
-    vec = vbs_rllib.make_env("VBSHover-v0", {"num_envs": 3, "autoreset_mode": "same_step"})
+    vec = vbs_rllib.make_env("VBSHover-v1", {"num_envs": 3, "autoreset_mode": "same_step"})
     assert isinstance(vec, VBSHoverVectorEnv) and vec.num_envs == 3
     assert vec.autoreset_mode == vbs_gym.vector.AutoresetMode.SAME_STEP
 
@@ -79,7 +79,7 @@ def test_training_smoke(train_rllib, tmp_path):
     # Two iterations of tiny batches on 2 runners x 8 envs, 16-step episodes so that some end.
     with open(train_rllib._default_config()) as f:
         cfg = yaml.safe_load(f)
-    cfg["VBSHover-v0"]["env_kwargs"]["max_episode_steps"] = 16
+    cfg["VBSHover-v1"]["env_kwargs"]["max_episode_steps"] = 16
     config = tmp_path / "rllib.yaml"
     config.write_text(yaml.safe_dump(cfg))
     summary_path = tmp_path / "summary.json"

@@ -16,7 +16,7 @@ from vbs_gym.tools import train_torchrl as trl  # noqa: E402
 
 
 def _vec(n, horizon):
-    return gym.make_vec("VBSHover-v0", num_envs=n, autoreset_mode="SameStep", max_episode_steps=horizon)
+    return gym.make_vec("VBSHover-v1", num_envs=n, autoreset_mode="SameStep", max_episode_steps=horizon)
 
 
 def test_staggered_start_puts_each_env_its_own_number_of_steps_into_an_episode():
@@ -301,7 +301,7 @@ def test_bad_trainer_keys_are_refused_before_anything_is_written(tmp_path, key, 
     import yaml
 
     cfg = tmp_path / "config.yaml"
-    cfg.write_text(yaml.safe_dump({"VBSHover-v0": {"n_envs": 2, "gamma": 0.99, "gae_lambda": 0.95, key: value}}))
+    cfg.write_text(yaml.safe_dump({"VBSHover-v1": {"n_envs": 2, "gamma": 0.99, "gae_lambda": 0.95, key: value}}))
     out = tmp_path / "out"
     with pytest.raises(ValueError, match=match):
         trl.train(str(cfg), timesteps=64, out=str(out))

@@ -195,7 +195,7 @@ def test_vector_env_per_environment_targets_with_a_mask():
     assert v.target_depths[1] == 41.0 and v.target_depths[3] == 43.0
     assert v.target_depths[0] == v.target_depths[2] == 60.0  # drawn as configured
     # gym.make_vec passes the options through
-    envs = gym.make_vec("VBSHover-v0", num_envs=2)
+    envs = gym.make_vec("VBSHover-v1", num_envs=2)
     envs.reset(seed=0, options={"target_depth": [15.0, 25.0]})
     assert_same(envs.unwrapped.target_depths, np.array([15.0, 25.0]))
 
@@ -232,15 +232,15 @@ def _episode_length(env, action):
 
 def test_registered_horizon_follows_the_parameters():
     up = np.full(2, -1.0, np.float32)  # stay at the surface
-    assert _episode_length(gym.make("VBSHover-v0", params={"episode": {"max_time": 2400}}), up) == 2400
-    assert _episode_length(gym.make("VBSHover-v0", params={"episode": {"max_time": 50}}), up) == 50
-    assert _episode_length(gym.make("VBSHover-v0"), up) == 1200
+    assert _episode_length(gym.make("VBSHover-v1", params={"episode": {"max_time": 2400}}), up) == 2400
+    assert _episode_length(gym.make("VBSHover-v1", params={"episode": {"max_time": 50}}), up) == 50
+    assert _episode_length(gym.make("VBSHover-v1"), up) == 1200
     # gym.make's own max_episode_steps still caps it (a TimeLimit)
-    assert _episode_length(gym.make("VBSHover-v0", max_episode_steps=40), up) == 40
-    assert _episode_length(gym.make("VBSBuoy-v0", params={"episode": {"max_time": 600}}), np.full(1, -1.0)) == 600
+    assert _episode_length(gym.make("VBSHover-v1", max_episode_steps=40), up) == 40
+    assert _episode_length(gym.make("VBSBuoy-v1", params={"episode": {"max_time": 600}}), np.full(1, -1.0)) == 600
     # the vector env, native and Gymnasium's sync vectorisation
     for mode in ("vector_entry_point", "sync"):
-        envs = gym.make_vec("VBSHover-v0", num_envs=2, vectorization_mode=mode, params={"episode": {"max_time": 70}})
+        envs = gym.make_vec("VBSHover-v1", num_envs=2, vectorization_mode=mode, params={"episode": {"max_time": 70}})
         envs.reset(seed=0)
         flags = [envs.step(np.full((2, 2), -1.0, np.float32))[3].all() for _ in range(70)]
         assert flags == [False] * 69 + [True], mode
@@ -250,7 +250,7 @@ def test_registered_horizon_follows_the_parameters():
 def test_env_checker_with_longer_episode():
     from gymnasium.utils.env_checker import check_env
 
-    env = gym.make("VBSHover-v0", params={"episode": {"max_time": 2400}})
+    env = gym.make("VBSHover-v1", params={"episode": {"max_time": 2400}})
     check_env(env.unwrapped)
     assert env.unwrapped.max_episode_steps == 2400
 
@@ -280,7 +280,7 @@ def test_vbsvecenv_indices_autoreset_mode_and_ids():
         venv.env_method("close", indices=0)
     with pytest.raises(OptionError, match="same-step"):
         VBSVecEnv(2, autoreset_mode="same_step")
-    sea = VBSVecEnv(2, env_id="VBSBuoySea-v0")
+    sea = VBSVecEnv(2, env_id="VBSBuoySea-v1")
     assert sea.venv.config.base == "buoy_sea" and sea.observation_space.shape == (9,)
     sea.reset()
     sea.step(np.zeros((2, 1), np.float32))
@@ -424,12 +424,12 @@ def test_torchrl_gymenv_single_and_vector():
     from torchrl.envs import GymEnv
     from torchrl.envs.utils import check_env_specs
 
-    env = GymEnv("VBSHover-v0")  # passes frameskip=1 and retries without it on our TypeError
+    env = GymEnv("VBSHover-v1")  # passes frameskip=1 and retries without it on our TypeError
     check_env_specs(env)
     td = env.rollout(5)
     assert td["next", "observation"].shape == (5, 14)
     env.close()
-    venv = GymEnv("vbs_gym:VBSHover-v0", num_envs=2, max_episode_steps=3)  # AsyncVectorEnv: its spawned workers import vbs_gym by the id
+    venv = GymEnv("vbs_gym:VBSHover-v1", num_envs=2, max_episode_steps=3)  # AsyncVectorEnv: its spawned workers import vbs_gym by the id
     td = venv.rollout(8, break_when_any_done=False)
     assert td.batch_size == (2, 8) and td["next", "done"].any()
     venv.close()

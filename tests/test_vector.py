@@ -24,13 +24,13 @@ def _sync(single, kw, n, mode):
 
 
 def test_make_vec_uses_the_native_vector_env():
-    envs = gym.make_vec("VBSHover-v0", num_envs=3)
+    envs = gym.make_vec("VBSHover-v1", num_envs=3)
     assert isinstance(envs.unwrapped, VBSHoverVectorEnv)
     assert envs.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     assert envs.autoreset_mode == AutoresetMode.NEXT_STEP
     assert envs.single_observation_space == gym.spaces.Box(-1, 1, (14,), np.float32)
     assert envs.action_space.shape == (3, 2)
-    envs = gym.make_vec("VBSBuoy-v0", num_envs=2, autoreset_mode="SameStep")
+    envs = gym.make_vec("VBSBuoy-v1", num_envs=2, autoreset_mode="SameStep")
     assert isinstance(envs.unwrapped, VBSBuoyVectorEnv)
     assert envs.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
     assert envs.action_space.shape == (2, 1)
@@ -163,8 +163,8 @@ def test_info_keys_and_masks():
 
 def test_make_and_make_vec_agree_on_truncation():
     steps = 30
-    env = gym.make("VBSHover-v0", max_episode_steps=steps)
-    venv = gym.make_vec("VBSHover-v0", num_envs=1, max_episode_steps=steps, autoreset_mode="Disabled")
+    env = gym.make("VBSHover-v1", max_episode_steps=steps)
+    venv = gym.make_vec("VBSHover-v1", num_envs=1, max_episode_steps=steps, autoreset_mode="Disabled")
     env.reset(seed=1)
     venv.reset(seed=1)
     for t in range(steps):
@@ -175,14 +175,14 @@ def test_make_and_make_vec_agree_on_truncation():
 
 
 def test_registered_horizons_match_the_core():
-    for env_id, kw in [("VBSHover-v0", {}), ("VBSBuoy-v0", {}), ("VBSBuoySea-v0", {})]:
+    for env_id, kw in [("VBSHover-v1", {}), ("VBSBuoy-v1", {}), ("VBSBuoySea-v1", {})]:
         spec = gym.spec(env_id)
         env = gym.make(env_id, **kw)
         # Registered without a TimeLimit: the env truncates itself from its parameters.
         assert spec.max_episode_steps is None, env_id
-        assert env.unwrapped.max_episode_steps == {"VBSBuoy-v0": 300}.get(env_id, 1200), env_id
+        assert env.unwrapped.max_episode_steps == {"VBSBuoy-v1": 300}.get(env_id, 1200), env_id
         assert spec.vector_entry_point is not None
-    assert gym.make("VBSBuoySea-v0").unwrapped.config.base == "buoy_sea"
+    assert gym.make("VBSBuoySea-v1").unwrapped.config.base == "buoy_sea"
     # The core itself truncates at the horizon (no TimeLimit involved).
     env = VBSBuoyEnv(max_episode_steps=5)
     env.reset(seed=0)
@@ -191,7 +191,7 @@ def test_registered_horizons_match_the_core():
     assert vbs_gym.VBSBuoyVectorEnv(2).max_episode_steps == 300
 
 
-@pytest.mark.parametrize("env_id", ["VBSHover-v0", "VBSBuoy-v0", "VBSBuoySea-v0"])
+@pytest.mark.parametrize("env_id", ["VBSHover-v1", "VBSBuoy-v1", "VBSBuoySea-v1"])
 def test_time_limit_and_core_truncate_on_the_same_step(env_id):
     """A TimeLimit at the core's own horizon (gym.make(..., max_episode_steps=horizon)) and the
     core truncate on the same step (the ids are registered without a TimeLimit)."""

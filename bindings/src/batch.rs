@@ -101,9 +101,10 @@ impl Shared {
         PyArray2::from_owned_array(py, Array2::from_shape_vec(shape, data).expect("obs length"))
     }
 
-    fn per_tank<'py>(&self, py: Python<'py>, data: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
-        let shape = (self.inner.num_envs(), self.inner.tanks());
-        PyArray2::from_owned_array(py, Array2::from_shape_vec(shape, data).expect("per-tank length"))
+    /// An (n, width) array of a per-tank or per-objective output.
+    fn per_row<'py>(&self, py: Python<'py>, data: Vec<f64>, width: usize) -> Bound<'py, PyArray2<f64>> {
+        let shape = (self.inner.num_envs(), width);
+        PyArray2::from_owned_array(py, Array2::from_shape_vec(shape, data).expect("per-row length"))
     }
 
     fn index(&self, i: usize) -> VbsResult<usize> {
@@ -138,7 +139,8 @@ impl Shared {
         ])
     }
 
-    /// The info dict of a step's (or a reset's) info columns, per-tank ones as (n, tanks).
+    /// The info dict of a step's (or a reset's) info columns, per-tank ones as (n, tanks),
+    /// per-objective ones as (n, objectives).
     fn info_dict<'py>(
         &self,
         py: Python<'py>,
@@ -147,7 +149,10 @@ impl Shared {
         let d = PyDict::new(py);
         for c in columns {
             match c.width {
-                Width::Tank => d.set_item(c.name, self.per_tank(py, c.values))?,
+                Width::Tank | Width::Objective => {
+                    let width = self.inner.dims().of(c.width);
+                    d.set_item(c.name, self.per_row(py, c.values, width))?
+                }
                 _ => d.set_item(c.name, PyArray1::from_vec(py, c.values))?,
             }
         }

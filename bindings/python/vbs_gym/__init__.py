@@ -1,12 +1,16 @@
 """vbs_gym: Gymnasium environments for depth control of an AUV by variable buoyancy.
 
-Importing the package registers ``VBSHover-v0`` (the 3 m AUV with two VBS), ``VBSBuoy-v0``
-(the stand-alone VBS, the paper's tank test) and ``VBSBuoySea-v0`` (the stand-alone VBS at
-sea), each with a native vector entry point over the batched Rust core::
+Importing the package registers ``VBSHover-v1`` (the 3 m AUV with two VBS), ``VBSBuoy-v1``
+(the stand-alone VBS, the paper's tank test) and ``VBSBuoySea-v1`` (the stand-alone VBS at
+sea), each with a native vector entry point over the batched Rust core, and their
+multi-objective forms ``mo-vbs-hover-v1``, ``mo-vbs-buoy-v1`` and ``mo-vbs-buoy-sea-v1``
+(MO-Gymnasium's API: the reward is the vector of :data:`OBJECTIVES`)::
 
     import gymnasium as gym
-    env = gym.make("vbs_gym:VBSHover-v0")                      # no prior import needed
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=64)    # the native VectorEnv
+    env = gym.make("vbs_gym:VBSHover-v1")                      # no prior import needed
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=64)    # the native VectorEnv
+
+The v0 ids still build (as v1, with a ``DeprecationWarning``).
 
 Errors derive from :class:`VBSGymError` (and from ``ValueError`` or ``TypeError`` where they
 fit): :class:`ParameterError`, :class:`ActionError`, :class:`ShapeError`,
@@ -41,6 +45,7 @@ from ._core import (
 )
 from .envs import VBSBuoyEnv, VBSHoverEnv
 from .evaluation import evaluate
+from .evaluation.metrics import OBJECTIVES
 from .evaluation.front import front
 from .vector import VBSBuoyVectorEnv, VBSHoverVectorEnv
 
@@ -55,6 +60,7 @@ __all__ = [
     "linearize",
     "evaluate",
     "front",
+    "OBJECTIVES",
     "VBSGymError",
     "ParameterError",
     "ActionError",
@@ -103,30 +109,37 @@ def linearize(params: dict | str | None = None, target_depth: float = 60.0) -> t
 
 
 def _register_envs() -> None:
-    specs: list[dict[str, Any]] = [
-        dict(
-            id="VBSHover-v0",
-            entry_point="vbs_gym.envs:VBSHoverEnv",
-            vector_entry_point="vbs_gym.vector:VBSHoverVectorEnv",
-            max_episode_steps=None,  # the env truncates itself from its parameters
-        ),
-        dict(
-            id="VBSBuoy-v0",
-            entry_point="vbs_gym.envs:VBSBuoyEnv",
-            vector_entry_point="vbs_gym.vector:VBSBuoyVectorEnv",
-            max_episode_steps=None,  # the env truncates itself from its parameters
-        ),
-        dict(
-            id="VBSBuoySea-v0",
-            entry_point="vbs_gym.envs:VBSBuoyEnv",
-            vector_entry_point="vbs_gym.vector:VBSBuoyVectorEnv",
-            max_episode_steps=None,  # the env truncates itself from its parameters
-            kwargs={"sea": True},
-        ),
+    # Each env truncates itself from its parameters: no TimeLimit (max_episode_steps=None).
+    specs: list[dict[str, Any]] = []
+    for version in ("v1", "v0"):
+        mod = "envs" if version == "v1" else "_deprecated"
+        vec = "vector" if version == "v1" else "_deprecated"
+        hover = "VBSHoverEnv" if version == "v1" else "hover_v0"
+        buoy = "VBSBuoyEnv" if version == "v1" else "buoy_v0"
+        hover_vec = "VBSHoverVectorEnv" if version == "v1" else "hover_v0_vector"
+        buoy_vec = "VBSBuoyVectorEnv" if version == "v1" else "buoy_v0_vector"
+        specs += [
+            dict(id=f"VBSHover-{version}", entry_point=f"vbs_gym.{mod}:{hover}",
+                 vector_entry_point=f"vbs_gym.{vec}:{hover_vec}"),
+            dict(id=f"VBSBuoy-{version}", entry_point=f"vbs_gym.{mod}:{buoy}",
+                 vector_entry_point=f"vbs_gym.{vec}:{buoy_vec}"),
+            dict(id=f"VBSBuoySea-{version}", entry_point=f"vbs_gym.{mod}:{buoy}",
+                 vector_entry_point=f"vbs_gym.{vec}:{buoy_vec}", kwargs={"sea": True}),
+        ]
+    # Gymnasium's passive checker wants a scalar reward: off for the vector-reward ids, as
+    # mo_gymnasium.make turns it off.
+    mo = dict(disable_env_checker=True)
+    specs += [
+        dict(id="mo-vbs-hover-v1", entry_point="vbs_gym.mo:MOVBSHoverEnv",
+             vector_entry_point="vbs_gym.mo:MOVBSHoverVectorEnv", **mo),
+        dict(id="mo-vbs-buoy-v1", entry_point="vbs_gym.mo:MOVBSBuoyEnv",
+             vector_entry_point="vbs_gym.mo:MOVBSBuoyVectorEnv", **mo),
+        dict(id="mo-vbs-buoy-sea-v1", entry_point="vbs_gym.mo:MOVBSBuoyEnv",
+             vector_entry_point="vbs_gym.mo:MOVBSBuoyVectorEnv", kwargs={"sea": True}, **mo),
     ]
     for spec in specs:
         if spec["id"] not in _registry:
-            _register(**spec)
+            _register(max_episode_steps=None, **spec)
 
 
 _register_envs()

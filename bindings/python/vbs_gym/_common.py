@@ -14,6 +14,10 @@ from ._config import EnvConfig
 INFO_KEYS = _core.INFO_KEYS
 #: Keys holding one value per tank.
 PER_TANK = _core.PER_TANK_KEYS
+#: Keys holding one value per objective.
+PER_OBJECTIVE = _core.PER_OBJECTIVE_KEYS
+#: Keys holding an array per environment (per tank or per objective).
+PER_ROW = PER_TANK + PER_OBJECTIVE
 
 RENDER_FPS = 30
 UINT63 = 2**63 - 1
@@ -21,7 +25,7 @@ UINT63 = 2**63 - 1
 
 def spaces_for(config: EnvConfig) -> tuple[spaces.Box, spaces.Box]:
     """(observation space, action space) of one environment."""
-    dim = _core.AUV_OBS_DIM if config.vehicle == "auv" else _core.BUOY_OBS_DIM
+    dim = len(config.obs_names)
     obs = spaces.Box(low=-1.0, high=1.0, shape=(dim,), dtype=np.float32)
     act = spaces.Box(low=-1.0, high=1.0, shape=(config.tanks,), dtype=np.float32)
     return obs, act
@@ -35,7 +39,7 @@ def info_row(info: dict[str, np.ndarray], i: int) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for k in INFO_KEYS:
         v = info[k]
-        out[k] = v[i].copy() if k in PER_TANK else float(v[i])
+        out[k] = v[i].copy() if k in PER_ROW else float(v[i])
     return out
 
 
@@ -48,7 +52,7 @@ def info_rows(info: dict[str, np.ndarray]) -> list[dict[str, Any]]:
     # 4096 environments than dict(zip(keys, row)) per row).
     rows = [_ROW_TEMPLATE.copy() for _ in range(n)]
     for k in INFO_KEYS:
-        column = list(info[k].copy()) if k in PER_TANK else info[k].tolist()
+        column = list(info[k].copy()) if k in PER_ROW else info[k].tolist()
         for row, value in zip(rows, column):
             row[k] = value
     return rows

@@ -26,7 +26,13 @@ from .render import RENDER_MODES  # noqa: F401  (the env metadata's render modes
 
 OBS_MODES = ("sensors", "state")
 ACTION_MODES = ("flow", "ballast", "heave_trim")
-REWARD_WEIGHT_KEYS = ("depth", "energy", "pitch")
+#: The objectives, in the order of the vector reward and the weights (docs/model.md section 12).
+REWARD_WEIGHT_KEYS: tuple[str, ...] = tuple(_core.OBJECTIVE_NAMES)
+#: How an episode's objective weights are chosen: the fixed ``reward.weights``, or drawn per
+#: episode on the simplex (and observed): preference-conditioned.
+PREFERENCES = ("fixed", "simplex")
+#: The v0 reward's weight keys, refused with a pointer to the v1 objectives.
+_V0_WEIGHT_KEYS = ("depth", "pitch")
 ON_NON_FINITE = ("terminate", "raise")
 
 
@@ -158,6 +164,21 @@ class EnvConfig:
     def tanks(self) -> int:
         return 2 if self.vehicle == "auv" else 1
 
+    @property
+    def obs_names(self) -> tuple[str, ...]:
+        """The observation's entries, in row order (the objective weights last when
+        preference-conditioned)."""
+        return tuple(_core.observation_names(self.params_json, self.base))
+
+    @property
+    def preference_conditioned(self) -> bool:
+        return self.params["reward"]["preference"] == "simplex"
+
+    @property
+    def objectives(self) -> dict[str, Any]:
+        """The objectives' scales, bounds, termination costs (SI units) and weights."""
+        return _core.objective_params(self.params_json, self.base)
+
 
 class EnvOptions(TypedDict, total=False):
     """The keyword arguments of VBSHover (single and vector): the one list of them.
@@ -174,6 +195,7 @@ class EnvOptions(TypedDict, total=False):
     action_mode: str | None
     setpoint_exponent: int | None
     reward_weights: dict[str, float] | None
+    preference: str | None
     render_mode: str | None
     max_episode_steps: int | None
     on_non_finite: str  # "terminate" (default) or "raise"
@@ -209,6 +231,7 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
     action_mode = options.get("action_mode")
     setpoint_exponent = options.get("setpoint_exponent")
     reward_weights = options.get("reward_weights")
+    preference = options.get("preference")
     render_mode = options.get("render_mode")
     max_episode_steps = options.get("max_episode_steps")
     on_non_finite = options.get("on_non_finite")
@@ -223,7 +246,7 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
     over = load_params(params)
     named = over.get("vehicle", vehicle)
     if named != vehicle:
-        other = "VBSBuoy-v0" if named == "buoy" else "VBSHover-v0"
+        other = "VBSBuoy-v1" if named == "buoy" else "VBSHover-v1"
         raise ParameterError(
             f"{env_name} simulates the {vehicle!r} vehicle but params names vehicle = {named!r}; "
             f"use {other} for that vehicle, or drop the `vehicle` field"
@@ -277,12 +300,25 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
                 f"reward_weights must be a dict with keys {REWARD_WEIGHT_KEYS}, got {type(reward_weights).__name__}"
             )
         reward = over.setdefault("reward", {})
+        weights = list(reward.get("weights") or json.loads(_core.default_params(base))["reward"]["weights"])
         for k, v in reward_weights.items():
             if k not in REWARD_WEIGHT_KEYS:
-                close = difflib.get_close_matches(str(k), REWARD_WEIGHT_KEYS, n=1)
-                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                if k in _V0_WEIGHT_KEYS:
+                    hint = (
+                        " (the v0 reward's depth and pitch terms are gone: v1 scores the objectives "
+                        "arrival_time, hover_error and energy, docs/model.md section 12)"
+                    )
+                else:
+                    close = difflib.get_close_matches(str(k), REWARD_WEIGHT_KEYS, n=1)
+                    hint = f" (did you mean {close[0]!r}?)" if close else ""
                 raise ParameterError(f"unknown reward weight {k!r}{hint}: the keys are {', '.join(REWARD_WEIGHT_KEYS)}")
-            reward[f"{k}_weight"] = _finite_number(f"reward_weights[{k!r}]", v)
+            weights[REWARD_WEIGHT_KEYS.index(k)] = _finite_number(f"reward_weights[{k!r}]", v)
+        reward["weights"] = weights
+
+    if preference is not None:
+        if preference not in PREFERENCES:
+            raise ParameterError(f"preference must be one of {PREFERENCES}, got {preference!r}")
+        over.setdefault("reward", {})["preference"] = preference
 
     if render_mode is not None and render_mode not in RENDER_MODES:
         raise OptionError(f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}")

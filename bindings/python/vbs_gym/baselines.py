@@ -8,7 +8,7 @@ observations::
     import gymnasium as gym
     from vbs_gym.baselines import LQR
 
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=16, sensor_noise=False)
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=16, sensor_noise=False)
     policy = LQR(envs)                      # or LQR(num_envs=16, sensor_noise=False)
     obs, info = envs.reset(seed=0)
     restarted = np.zeros(16, dtype=bool)

@@ -1,4 +1,4 @@
-"""The single environments: ``VBSHover-v0`` (the AUV) and ``VBSBuoy-v0`` (the stand-alone VBS)."""
+"""The single environments: ``VBSHover-v1`` (the AUV) and ``VBSBuoy-v1`` (the stand-alone VBS)."""
 
 from __future__ import annotations
 
@@ -38,7 +38,12 @@ _COMMON_ARGS = """\
     * ``setpoint_exponent``: in the set-point modes, each action entry a sets its set-point as
       sign(a) |a|^p, an integer p in [1, 5] (1, linear, by default; 3 is fine near neutral,
       where the vehicle hovers, and what the recommended configs use). ``"flow"`` takes none.
-    * ``reward_weights``: a dict with any of the keys ``depth``, ``energy``, ``pitch``.
+    * ``reward_weights``: a dict with any of the keys ``arrival_time``, ``hover_error``,
+      ``energy``: the objectives' weights in the scalar reward (default 1 each; see "Rewards").
+    * ``preference``: ``"fixed"`` (default: every episode uses ``reward_weights``) or
+      ``"simplex"`` (preference-conditioned: each episode draws its weights uniformly on the
+      simplex, times 3, or takes ``reset(options={"weights": [w1, w2, w3]})``, and the
+      observation ends with the weights over their sum, three entries in [0, 1]).
     * ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"``.
     * ``max_episode_steps``: caps the episode length in steps (the core truncates at
       ``min(episode.max_time / timing.control_period, max_episode_steps)``). The ids are
@@ -108,7 +113,7 @@ def _check_seed(where: str, seed: Any, high: int = 2**64) -> int | None:
 
 
 #: The keys reset ``options`` may hold (the vector environment adds ``reset_mask``).
-RESET_OPTIONS = ("target_depth",)
+RESET_OPTIONS = ("target_depth", "weights")
 
 
 def check_options(where: str, options: Any, allowed: tuple[str, ...] = RESET_OPTIONS) -> dict[str, Any]:
@@ -133,6 +138,28 @@ def check_target(where: str, value: Any) -> float:
     return float(value)
 
 
+def check_weights(where: str, value: Any, config: _config.EnvConfig) -> list[float]:
+    """Objective weights from reset options: the environment must be preference-conditioned, and
+    the weights finite, non-negative, not all zero, one per objective (OptionError, ShapeError
+    or DTypeError otherwise, before anything changes)."""
+    names = _config.REWARD_WEIGHT_KEYS
+    if not config.preference_conditioned:
+        raise OptionError(
+            f"{where}: options['weights'] needs a preference-conditioned environment "
+            "(preference='simplex', which shows the weights in the observation); with fixed weights "
+            "set reward_weights=... when you make it"
+        )
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise DTypeError(f"{where}: options['weights'] must be {len(names)} numbers ({', '.join(names)})") from None
+    if arr.shape != (len(names),):
+        raise ShapeError(f"{where}: options['weights'] must have shape ({len(names)},) ({', '.join(names)}), got {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0) or not np.any(arr > 0):
+        raise OptionError(f"{where}: options['weights'] must be finite, >= 0 and not all 0, got {arr.tolist()}")
+    return [float(x) for x in arr]
+
+
 def as_float_action(action: Any) -> Any:
     """Int arrays are taken as floats, as a list of ints is (one rule for both)."""
     if isinstance(action, np.ndarray) and action.dtype.kind in "iu":
@@ -144,7 +171,7 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata = {"render_modes": list(_config.RENDER_MODES), "render_fps": _common.RENDER_FPS}
 
     _vehicle = "auv"
-    _env_name = "VBSHover-v0"
+    _env_name = "VBSHover-v1"
 
     #: The keywords the constructor takes (``_config.EnvOptions`` or ``BuoyOptions``).
     _KWARGS: list[str] = _config.option_names(_config.EnvOptions)
@@ -171,6 +198,7 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
         if targets is not None:
             # The core checks the range; a refused target changes nothing (not even np_random).
             _config.check_target_range(where, targets[0], self.config)
+        weights = None if options.get("weights") is None else [check_weights(where, options["weights"], self.config)]
         super().reset(seed=seed)
         if seed is not None:
             core_seed: int | None = seed
@@ -180,7 +208,7 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
         else:
             core_seed = None  # continue the stream
         self._seeded = True
-        obs, info = self._core.reset(None, [core_seed], target_depths=targets)
+        obs, info = self._core.reset(None, [core_seed], target_depths=targets, weights=weights)
         self._has_reset = True
         self._last_info = info
         if self.render_mode == "human":
@@ -333,6 +361,9 @@ class VBSHoverEnv(_VBSEnv):
     | 11-12 | the command in effect: the last action, clipped (smoothed with ``action.command_weight`` < 1); 0 after a reset | 1 |
     | 13  | depth-error integral, m s (while abs(e) < 3 m)| 100 m s (clamped)    |
 
+    With ``preference="simplex"`` three entries follow (14-16): the episode's objective
+    weights over their sum, ``Box(-1, 1, (17,))``.
+
     With ``obs_mode="sensors"`` (default) these are sensor readings; with ``"state"`` the
     true values. Entries 0-8 are the measured quantities on their dive scales; 9-13 are there
     so that a plain MLP can read the hover (errors of centimetres) and act against a steady
@@ -340,14 +371,26 @@ class VBSHoverEnv(_VBSEnv):
 
     ## Rewards
 
-    ``r = -(w_depth |z - z_target| / 10 m + w_energy E_step / 100 J + w_pitch |theta| / 10 deg
-    + C_termination)`` with weights ``depth = 1``, ``energy = 0.1``, ``pitch = 0.1`` by
-    default; each of the first three terms is at most its bound on a surviving step (10,
-    0.231, 0.3), and ``C_termination``, charged on the step that terminates the episode, is
-    (horizon steps + 1) x the sum of the bounds (12,650 for 1200 steps): no terminated episode
-    returns as much as any episode that survives, and at the step where an episode ends,
-    ending is worth less than going on, for every discount factor. Each term is in the step's
-    info (``reward_depth``, ``reward_energy``, ``reward_pitch``, ``reward_termination``).
+    The benchmark's three objectives (``vbs_gym.OBJECTIVES``, ``docs/model.md`` section 12),
+    each a cost per step whose episode sum is the objective's metric:
+
+    * ``arrival_time`` (s): 1 s for every step until the true depth is first within 1 m
+      (``reward.arrival_band``) of the target;
+    * ``hover_error`` (m^2 s): from that first arrival on, the squared depth error times the
+      step, the error counted up to the band (a step outside it after arriving costs what a
+      step before arriving does);
+    * ``energy`` (J): the pumps' electrical energy.
+
+    ``info["vector_reward"]`` is minus each cost over its scale (1 s, 1 m^2 s, 500 J); the
+    reward is its weighted sum, ``reward_weights`` (default 1 each: the reward is then the
+    sum), in ``info["reward_weights"]``. ``mo-vbs-hover-v1`` returns the vector itself
+    (MO-Gymnasium's API); ``VBSHover-v1`` is its linear scalarisation. On the step that
+    terminates the episode each objective is charged (horizon steps + 1) x its largest
+    per-step cost (``info["reward_termination"]`` holds the scalar charge, 2,946 for 1200 steps
+    at the default weights): in every objective no terminated episode does as well as any
+    episode that survives, and at the step where an episode ends, ending is worth less than
+    going on, for every discount factor. The pitch is not scored: the pitch limit ends the
+    episode.
 
     ## Starting State
 
@@ -355,7 +398,9 @@ class VBSHoverEnv(_VBSEnv):
     the valves set for neither direction. The target depth is fixed or drawn per episode, or
     given by the reset: ``reset(options={"target_depth": 30.0})`` starts an episode to 30 m
     (goal-conditioned; the episode's other random draws are those of the same seed). It must
-    be finite and within [0, ``episode.crush_depth``]. Other option keys are refused by name.
+    be finite and within [0, ``episode.crush_depth``]. With ``preference="simplex"``,
+    ``reset(options={"weights": [1, 2, 0]})`` sets the episode's objective weights. Other
+    option keys are refused by name.
 
     ## Episode End
 
@@ -371,16 +416,17 @@ class VBSHoverEnv(_VBSEnv):
 
     Every step: ``depth``, ``heave_velocity``, ``pitch``, ``pitch_rate`` (true values),
     ``ballast`` and ``pump_flow`` (arrays, kg and kg/s per tank), ``step_energy`` (J),
-    ``depth_error`` (m, true depth - target), the reward terms, and ``payload_released`` (kg
-    released so far; 0 before a release or without a payload). Reset gives the same keys
-    (energy and reward terms 0). A step whose physics went non-finite adds ``non_finite=True``
+    ``depth_error`` (m, true depth - target), ``vector_reward`` and ``reward_weights`` (arrays
+    of 3), ``reward_termination``, ``arrived`` (1 from the first step within the band), and
+    ``payload_released`` (kg released so far; 0 before a release or without a payload). Reset
+    gives the same keys (energy and rewards 0). A step whose physics went non-finite adds ``non_finite=True``
     (see ``on_non_finite``).
 
     ## Arguments
 
     ```python
     import gymnasium as gym
-    env = gym.make("vbs_gym:VBSHover-v0", target_depth=(20.0, 60.0), sensor_noise=False)
+    env = gym.make("vbs_gym:VBSHover-v1", target_depth=(20.0, 60.0), sensor_noise=False)
     ```
 
 {args}
@@ -391,7 +437,15 @@ class VBSHoverEnv(_VBSEnv):
 
     ## Version History
 
-    * v0: initial version (vbs-gym 0.1.0). Since then, within v0 (the next release): the
+    * v1: the reward is the weighted sum of the three objectives the benchmark scores (arrival
+      time, hover squared error, pump energy), the vector in ``info["vector_reward"]`` and in
+      ``mo-vbs-hover-v1``; termination is charged in every objective; ``reward_weights`` takes
+      the objectives' names; ``preference="simplex"`` (preference-conditioned episodes, the
+      weights observed); info keys ``vector_reward``, ``reward_weights`` and ``arrived`` replace
+      ``reward_depth``, ``reward_energy`` and ``reward_pitch``. Dynamics, observations and
+      actions are those of v0, bit for bit.
+    * v0 (deprecated: ``gym.make`` still builds it, as v1, with a ``DeprecationWarning``):
+      initial version (vbs-gym 0.1.0). Since then, within v0 (the next release): the
       default physics step is 0.2 s (five RK4 steps per control step, against ten; numbers
       move in their last digits), ``reset(options={"target_depth": ...})`` sets the
       episode's target (goal-conditioned resets), unknown reset options are refused, and the
@@ -404,7 +458,7 @@ class VBSHoverEnv(_VBSEnv):
     """
 
     _vehicle = "auv"
-    _env_name = "VBSHover-v0"
+    _env_name = "VBSHover-v1"
 
     def __init__(self, **options: Unpack[_config.EnvOptions]) -> None:
         self._setup(options)
@@ -437,9 +491,9 @@ class VBSBuoyEnv(_VBSEnv):
 
     ## Rewards
 
-    ``r = -(w_depth |z - z_target| / depth_scale + w_energy E_step / 100 J + C_termination)``
-    with ``depth_scale`` 0.5 m in the tank (10 m at sea), each term bounded as for VBSHover,
-    and the termination cost on the step that reaches the floor; there is no pitch.
+    The three objectives of VBSHover (arrival time, hover squared error, pump energy), with the
+    arrival band 0.1 m in the tank (1 m at sea) and the hover scale 0.01 m^2 s in the tank
+    (1 m^2 s at sea), and the termination charge on the step that reaches the floor.
 
     ## Starting State
 
@@ -450,7 +504,7 @@ class VBSBuoyEnv(_VBSEnv):
     * Termination: the depth reaches ``episode.crush_depth`` (the tank floor, 2.5 m; 100 m at
       sea), or the physics went non-finite (see ``on_non_finite``).
     * Truncation: ``episode.max_time`` (300 s in the tank; 1200 s at sea, registered as
-      ``VBSBuoySea-v0``); the environment truncates itself from its parameters.
+      ``VBSBuoySea-v1``); the environment truncates itself from its parameters.
 
     ## Starting target
 
@@ -460,21 +514,25 @@ class VBSBuoyEnv(_VBSEnv):
 
     As VBSHover: ``depth``, ``heave_velocity``, ``pitch`` and ``pitch_rate`` (0),
     ``ballast`` and ``pump_flow`` (arrays of one value), ``step_energy``, ``depth_error``,
-    the reward terms and ``payload_released``.
+    ``vector_reward``, ``reward_weights``, ``reward_termination``, ``arrived`` and
+    ``payload_released``.
 
     ## Arguments
 
     ```python
     import gymnasium as gym
-    env = gym.make("vbs_gym:VBSBuoy-v0")            # tank test
-    env = gym.make("vbs_gym:VBSBuoySea-v0")         # at sea (sea=True)
+    env = gym.make("vbs_gym:VBSBuoy-v1")            # tank test
+    env = gym.make("vbs_gym:VBSBuoySea-v1")         # at sea (sea=True)
     ```
 
     * ``sea``: ``False`` (the tank test, default) or ``True`` (at sea).
 {args}
     ## Version History
 
-    * v0: initial version (vbs-gym 0.1.0; ``VBSBuoySea-v0`` is ``sea=True``). Since then,
+    * v1: the objectives' reward of VBSHover-v1 (arrival time, hover squared error, energy;
+      ``mo-vbs-buoy-v1`` returns the vector); dynamics and observations as v0.
+    * v0 (deprecated, built as v1 with a ``DeprecationWarning``): initial version (vbs-gym
+      0.1.0; ``VBSBuoySea-v0`` is ``sea=True``). Since then,
       within v0 (the next release): the default physics step is 0.0625 s (the old 0.1 s left
       1.5e-3 m of error under full-flow bang-bang in the tank), goal-conditioned resets
       (``options={"target_depth": ...}``), unknown reset options refused, the episode length
@@ -484,7 +542,7 @@ class VBSBuoyEnv(_VBSEnv):
 """
 
     _vehicle = "buoy"
-    _env_name = "VBSBuoy-v0"
+    _env_name = "VBSBuoy-v1"
     _KWARGS = _config.option_names(_config.BuoyOptions)
 
     def __init__(self, **options: Unpack[_config.BuoyOptions]) -> None:

@@ -9,7 +9,7 @@ its own environment: ``make test-rllib`` builds ``.venv-rllib``). Importing :mod
 import this module, and this module imports Ray only inside its functions.
 
 How the env runner gets the native batch (RLlib 2.61, new API stack): :func:`register` registers
-each id (``VBSHover-v0``, ``VBSBuoy-v0``, ``VBSBuoySea-v0``) with ``ray.tune.registry.register_env``.
+each id (``VBSHover-v1``, ``VBSBuoy-v1``, ``VBSBuoySea-v1``) with ``ray.tune.registry.register_env``.
 ``SingleAgentEnvRunner.make_env`` then registers the creator with Gymnasium under a private id, with
 ``vector_entry_point=lambda num_envs: creator(env_config | {"num_envs": num_envs})``, and calls
 ``gym.make_vec(..., vectorization_mode=config.gym_env_vectorize_mode)``. With
@@ -29,7 +29,7 @@ from typing import Any
 __all__ = ["ENV_IDS", "make_env", "register", "ppo_config", "vector_env_class_names", "export_torchscript"]
 
 #: The ids :func:`register` registers with Ray (the same names as Gymnasium's).
-ENV_IDS = ("VBSHover-v0", "VBSBuoy-v0", "VBSBuoySea-v0")
+ENV_IDS = ("VBSHover-v1", "VBSBuoy-v1", "VBSBuoySea-v1")
 
 
 def make_env(env_id: str, config: dict[str, Any] | None = None) -> Any:
@@ -63,7 +63,7 @@ def register(env_ids: tuple[str, ...] | list[str] = ENV_IDS) -> None:
 
 
 def ppo_config(
-    env_id: str = "VBSHover-v0",
+    env_id: str = "VBSHover-v1",
     *,
     num_env_runners: int = 2,
     num_envs_per_env_runner: int = 64,

@@ -30,9 +30,9 @@ from .vector import VBSBuoyVectorEnv, VBSHoverVectorEnv
 
 #: env id -> (vector env class, the keywords the id registers).
 _VECTOR_ENVS: dict[str, tuple[type, dict[str, Any]]] = {
-    "VBSHover-v0": (VBSHoverVectorEnv, {}),
-    "VBSBuoy-v0": (VBSBuoyVectorEnv, {}),
-    "VBSBuoySea-v0": (VBSBuoyVectorEnv, {"sea": True}),
+    "VBSHover-v1": (VBSHoverVectorEnv, {}),
+    "VBSBuoy-v1": (VBSBuoyVectorEnv, {}),
+    "VBSBuoySea-v1": (VBSBuoyVectorEnv, {"sea": True}),
 }
 
 
@@ -41,7 +41,7 @@ class VBSVecEnv(VecEnv):
 
     Args:
         num_envs: number of environments.
-        env_id: ``"VBSHover-v0"`` (default), ``"VBSBuoy-v0"`` or ``"VBSBuoySea-v0"``.
+        env_id: ``"VBSHover-v1"`` (default), ``"VBSBuoy-v1"`` or ``"VBSBuoySea-v1"``.
         success_tolerance: ``infos[i]["is_success"]`` at an episode's end is True when the
             episode was not terminated and ended within this distance (m) of its target.
         **env_kwargs: the environments' keyword arguments (``params``, ``target_depth``,
@@ -65,7 +65,7 @@ class VBSVecEnv(VecEnv):
     """
 
     def __init__(
-        self, num_envs: int = 1, env_id: str = "VBSHover-v0", *, success_tolerance: float = 1.0, **env_kwargs: Any
+        self, num_envs: int = 1, env_id: str = "VBSHover-v1", *, success_tolerance: float = 1.0, **env_kwargs: Any
     ):
         if env_id not in _VECTOR_ENVS:
             raise OptionError(f"env_id must be one of {sorted(_VECTOR_ENVS)}, got {env_id!r}")

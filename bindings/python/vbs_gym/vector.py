@@ -1,6 +1,6 @@
 """Native vector environments over the batched Rust core (Gymnasium ``VectorEnv``).
 
-``gym.make_vec("VBSHover-v0", num_envs=N)`` uses these by default. All three of Gymnasium's
+``gym.make_vec("VBSHover-v1", num_envs=N)`` uses these by default. All three of Gymnasium's
 autoreset modes are implemented here, over the core's masked reset and masked step, so that
 the results equal those of a ``SyncVectorEnv`` of single environments in the same mode, with
 the same seeds and actions, bit for bit.
@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _common, _config, _core
 from ._core import NonFinitePhysicsError, OptionError, ResetNeeded
-from .envs import _COMMON_ARGS, _ERRORS, _check_seed, as_float_action, check_options, check_target
+from .envs import _COMMON_ARGS, _ERRORS, _check_seed, as_float_action, check_options, check_target, check_weights
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -55,14 +55,20 @@ _VECTOR_ARGS = """\
     Reset options: ``target_depth`` (a depth in m for every selected environment, or an
     array of ``num_envs`` depths, NaN or None for "draw as usual") sets the target of the
     episodes this reset starts; ``reset_mask`` (a bool array of ``num_envs``) selects the
-    environments to reset. Autoresets draw targets as usual.
+    environments to reset. With ``preference="simplex"``, ``weights`` (3 objective weights
+    for every selected environment, or an array of shape ``(num_envs, 3)``) sets the episodes'
+    weights. Autoresets draw targets and weights as usual.
 """
 
 
 _VERSION_HISTORY = """
     ## Version History
 
-    * v0: initial version (vbs-gym 0.1.0). Since then, within v0 (the next release): the
+    * v1: the objectives' reward (``info["vector_reward"]`` of shape (num_envs, 3), the
+      reward its weighted sum), preference-conditioned episodes (``preference="simplex"``,
+      ``options={"weights": ...}``); the MO form ``gym.make_vec("mo-vbs-hover-v1")`` returns
+      rewards of shape (num_envs, 3). See :class:`vbs_gym.VBSHoverEnv`.
+    * v0 (deprecated): initial version (vbs-gym 0.1.0). Since then, within v0 (the next release): the
       default physics step (0.2 s for the AUV, 0.0625 s for the stand-alone VBS),
       goal-conditioned resets (``options={"target_depth": d or an array of num_envs}``, with
       ``reset_mask``), unknown reset options refused, ``copy=False``, the episode length
@@ -110,7 +116,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
     }
 
     _vehicle = "auv"
-    _env_name = "VBSHover-v0"
+    _env_name = "VBSHover-v1"
 
     #: The keywords the constructor takes (``num_envs`` may be passed by name too).
     _KWARGS: list[str] = _keywords(HoverVectorOptions)
@@ -205,8 +211,8 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         b = self._buffers
         return (b["obs"], b["reward"], b["terminated"], b["truncated"], b["info"])
 
-    def _reset_rows(self, mask: np.ndarray, seeds: list[int | None] | None = None, targets=None):
-        obs, info = self._core.reset(mask, seeds, target_depths=targets)
+    def _reset_rows(self, mask: np.ndarray, seeds: list[int | None] | None = None, targets=None, weights=None):
+        obs, info = self._core.reset(mask, seeds, target_depths=targets, weights=weights)
         self._autoreset[mask] = False
         if self.render_mode is not None:
             if self._last_info is None:
@@ -244,7 +250,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                     f"if seeds are passed as a list the length must match num_envs={n}, got length {len(seeds)}"
                 )
             seeds = [_check_seed(where, s) for s in seeds]
-        options = check_options(where, options, ("target_depth", "reset_mask"))
+        options = check_options(where, options, ("target_depth", "weights", "reset_mask"))
         selected = np.ones(n, dtype=np.bool_)
         if "reset_mask" in options:
             mask = options["reset_mask"]
@@ -262,6 +268,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                 )
             selected = mask.copy()
         targets = self._targets(where, options.get("target_depth"), selected)
+        weights = self._weights(where, options.get("weights"), selected)
         if int_seed:
             super().reset(seed=int(seed))
         # First reset of an environment without a seed: draw one (OS entropy unless seeded).
@@ -269,7 +276,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         for i in range(n):
             if selected[i] and chosen[i] is None and not self._seeded[i]:
                 chosen[i] = _common.draw_seed(self.np_random)
-        obs, info = self._reset_rows(selected, chosen, targets)
+        obs, info = self._reset_rows(selected, chosen, targets, weights)
         self._seeded[selected] = True
         self._has_reset = True
         if self.render_mode == "human":
@@ -306,6 +313,24 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                 except OptionError as e:
                     raise OptionError(f"{e} for environment {i}") from None
         return out if any(f is not None for f in out) else None
+
+    def _weights(self, where: str, value: Any, selected: np.ndarray) -> list[list[float] | None] | None:
+        """Per-environment objective weights from options['weights'] (one row for all, or
+        num_envs rows), checked before anything changes."""
+        if value is None:
+            return None
+        n = self.num_envs
+        arr = np.asarray(value, dtype=object)
+        if arr.ndim == 2:
+            if arr.shape[0] != n:
+                raise _core.ShapeError(
+                    f"{where}: options['weights'] must have shape (3,) or ({n}, 3), got shape {arr.shape}"
+                )
+            rows = [check_weights(where, r, self.config) if selected[i] else None for i, r in enumerate(value)]
+        else:
+            row = check_weights(where, value, self.config)
+            rows = [row if selected[i] else None for i in range(n)]
+        return rows
 
     def step(self, actions):
         if not self._has_reset:
@@ -441,20 +466,20 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
 
 
 class VBSHoverVectorEnv(_VBSVectorEnv):
-    __doc__ = "Native vector environment of VBSHover-v0 (the batched Rust core).\n\n" + (
+    __doc__ = "Native vector environment of VBSHover-v1 (the batched Rust core).\n\n" + (
         "    Same dynamics, spaces, rewards and keyword arguments as :class:`vbs_gym.VBSHoverEnv`\n"
         "    (one row per environment).\n\n    ## Arguments\n\n" + _COMMON_ARGS + "\n" + _VECTOR_ARGS + "\n" + _ERRORS
         + _VERSION_HISTORY
     )
     _vehicle = "auv"
-    _env_name = "VBSHover-v0"
+    _env_name = "VBSHover-v1"
 
     def __init__(self, num_envs: int = 1, **options: Unpack[HoverVectorOptions]) -> None:
         self._setup(num_envs, options)
 
 
 class VBSBuoyVectorEnv(_VBSVectorEnv):
-    __doc__ = "Native vector environment of VBSBuoy-v0 (the batched Rust core).\n\n" + (
+    __doc__ = "Native vector environment of VBSBuoy-v1 (the batched Rust core).\n\n" + (
         "    Same dynamics, spaces, rewards and keyword arguments as :class:`vbs_gym.VBSBuoyEnv`\n"
         "    (one row per environment).\n\n    ## Arguments\n\n"
         "    * ``sea``: ``False`` (the tank test, default) or ``True`` (at sea).\n"
@@ -466,7 +491,7 @@ class VBSBuoyVectorEnv(_VBSVectorEnv):
         + _VERSION_HISTORY
     )
     _vehicle = "buoy"
-    _env_name = "VBSBuoy-v0"
+    _env_name = "VBSBuoy-v1"
     _KWARGS = _keywords(BuoyVectorOptions)
 
     def __init__(self, num_envs: int = 1, **options: Unpack[BuoyVectorOptions]) -> None:

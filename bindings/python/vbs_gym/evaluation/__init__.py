@@ -15,7 +15,9 @@ actions; if it returns a factory-made object with ``reset``, that is used per en
 any Python callable.
 
 Every episode starts at the surface and runs to the horizon (``max_episode_steps``, the
-episode's ``max_time`` by default). Metrics, per policy and scenario (means over episodes):
+episode's ``max_time`` by default). Metrics, per policy and scenario (means over episodes): the
+benchmark's objectives :data:`OBJECTIVES` (``arrival_time_s``, ``hover_error_m2s``,
+``energy_j``, each with a bootstrap interval; :mod:`.metrics` defines them), and
 
 - ``depth_rmse_m``: RMS of the true depth error after the first arrival within 1 m of the target;
 - ``overshoot_m``: how far the vehicle went beyond the target (m, >= 0);
@@ -52,7 +54,17 @@ import numpy as np
 
 from .. import _core
 from .._core import OptionError
-from .metrics import CI_METRICS, METRICS, ROBUST_METRICS, Traces, aggregate, bootstrap_ci, cvar, episode_metrics
+from .metrics import (
+    CI_METRICS,
+    METRICS,
+    OBJECTIVES,
+    ROBUST_METRICS,
+    Traces,
+    aggregate,
+    bootstrap_ci,
+    cvar,
+    episode_metrics,
+)
 from .policies import BASELINES, BatchPolicy, policy_factory, policy_kwargs_over
 from .scenarios import SCENARIOS, scenario_kwargs
 
@@ -65,6 +77,7 @@ __all__ = [
     "episode_metrics",
     "Traces",
     "METRICS",
+    "OBJECTIVES",
     "ROBUST_METRICS",
     "CI_METRICS",
     "aggregate",
@@ -87,7 +100,7 @@ def run_policy(
     kw = dict(env_kwargs)
     if max_episode_steps is not None:
         kw["max_episode_steps"] = int(max_episode_steps)
-    envs = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=episodes, **kw)
+    envs = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=episodes, **kw)
     try:
         policy = factory(envs)
         steps = envs.max_episode_steps
@@ -105,6 +118,7 @@ def run_policy(
         released = np.zeros((steps, episodes))
         live_hist = np.zeros((steps, episodes), dtype=bool)
         ret = np.zeros(episodes)
+        vector_ret = np.zeros((episodes, 3))
         live = np.ones(episodes, dtype=bool)
         terminated_any = np.zeros(episodes, dtype=bool)
         for k in range(steps):
@@ -120,6 +134,7 @@ def run_policy(
             energy[k, live] = info["step_energy"][live]
             released[k, live] = info["payload_released"][live]
             ret[live] += reward[live]
+            vector_ret[live] += info["vector_reward"][live]
             terminated_any |= live & term
             live &= ~(term | trunc)
             if progress is not None:
@@ -131,11 +146,14 @@ def run_policy(
     t = (np.arange(steps) + 1) * period
     vbs, water = envs.params["vbs"], envs.params["water"]
     zero_expel = vbs["rated_pressure"] / (water["density"] * water["gravity"])
+    objectives = envs.config.objectives
     tr = Traces(t, depth, target, pitch, ballast, energy, live_hist, flow, action,
                 float(vbs["tank_capacity"]), float(vbs["max_flow"]),
                 float(zero_expel * vbs["pressure_knee"]), float(zero_expel), heave, terminated_any.copy(),
-                released)
-    return episode_metrics(tr, ret, terminated_any), tr
+                released, float(objectives["arrival_band"]), tuple(objectives["termination_costs"]))
+    per_episode = episode_metrics(tr, ret, terminated_any)
+    per_episode["vector_return"] = vector_ret
+    return per_episode, tr
 
 
 @dataclass
@@ -178,7 +196,8 @@ class EvalResult:
     def to_dict(self) -> dict[str, Any]:
         return {
             "settings": self.settings,
-            "metrics": list(METRICS) + list(ROBUST_METRICS) + [f"{m}_ci95" for m in CI_METRICS],
+            "objectives": list(OBJECTIVES),
+            "metrics": list(OBJECTIVES) + list(METRICS) + list(ROBUST_METRICS) + [f"{m}_ci95" for m in CI_METRICS],
             "results": self.rows,
         }
 
@@ -190,7 +209,7 @@ class EvalResult:
     def to_csv(self, path: str | os.PathLike) -> None:
         with open(path, "w", encoding="utf-8", newline="") as f:
             w = csv.writer(f)
-            cols = list(METRICS) + list(ROBUST_METRICS)
+            cols = list(OBJECTIVES) + list(METRICS) + list(ROBUST_METRICS)
             cis = [f"{m}_ci95" for m in CI_METRICS]
             w.writerow(["policy", "scenario", "episodes", *cols, *(f"{c}_{e}" for c in cis for e in ("low", "high"))])
             for r in self.rows:
@@ -279,7 +298,7 @@ def evaluate(
     if progress is None:
         progress = sys.stderr.isatty()
     # Steps per run, for the progress bar.
-    probe = gym.make_vec("vbs_gym:VBSHover-v0", num_envs=1, **scenario_kwargs(scen[0], env_kwargs),
+    probe = gym.make_vec("vbs_gym:VBSHover-v1", num_envs=1, **scenario_kwargs(scen[0], env_kwargs),
                          **({} if max_episode_steps is None else {"max_episode_steps": int(max_episode_steps)}))
     steps = probe.max_episode_steps
     probe.close()

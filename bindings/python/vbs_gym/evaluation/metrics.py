@@ -1,8 +1,10 @@
 """The evaluation's metrics, per episode, from the true-state traces of a run, and their
 aggregation over episodes (mean, spread, worst-half mean, bootstrap confidence intervals).
 
-Per episode (:func:`episode_metrics`): the seven :data:`METRICS` and the robustness metrics
-:data:`ROBUST_METRICS`:
+Per episode (:func:`episode_metrics`): the benchmark's :data:`OBJECTIVES` (each the exact
+episode sum of one entry of the environment's cost vector, so that the vector return is
+minus them over their scales; :func:`objective_metrics`, from the traces alone), the seven
+:data:`METRICS` and the robustness metrics :data:`ROBUST_METRICS`:
 
 - ``failure``: 1 when the episode terminated or ended more than 1 m from the target
   (``failure_rate`` is its mean, ``1 - success_rate``);
@@ -31,6 +33,8 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "OBJECTIVES",
+    "objective_metrics",
     "METRICS",
     "ROBUST_METRICS",
     "CI_METRICS",
@@ -41,6 +45,20 @@ __all__ = [
     "cvar",
     "count_reversals",
 ]
+
+#: The benchmark's objectives per episode, all costs (lower is better), in the order of the
+#: environments' vector reward (``info["vector_reward"]``, ``mo-vbs-hover-v1``) and of
+#: ``reward_weights`` (docs/model.md section 12):
+#:
+#: - ``arrival_time_s``: the time until the true depth is first within the arrival band
+#:   (1 m) of the target, the whole episode if it never is;
+#: - ``hover_error_m2s``: from that step on, the integral of the squared depth error, each
+#:   step's error counted up to the band;
+#: - ``energy_j``: the pump energy.
+#:
+#: A terminated episode carries, in each, the termination cost of the environment: (horizon
+#: steps + 1) x the objective's largest per-step cost, added to what it accrued.
+OBJECTIVES = ("arrival_time_s", "hover_error_m2s", "energy_j")
 
 METRICS = (
     "depth_rmse_m",
@@ -62,7 +80,7 @@ ROBUST_METRICS = (
 )
 
 #: The metrics that get a bootstrap 95 % interval ``<metric>_ci95``.
-CI_METRICS = ("depth_rmse_m", "energy_wh", "mean_return")
+CI_METRICS = ("depth_rmse_m", "energy_wh", "mean_return", *OBJECTIVES)
 
 BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 0
@@ -88,6 +106,8 @@ class Traces:
     heave_velocity: np.ndarray | None = None  # (steps, episodes) m/s, true
     terminated: np.ndarray | None = None  # (episodes,) bool
     payload_released: np.ndarray | None = None  # (steps, episodes) kg released so far
+    arrival_band: float = 1.0  # m: the env's reward.arrival_band
+    termination_costs: tuple[float, float, float] = (0.0, 0.0, 0.0)  # per objective, SI units
 
     def episode(self, i: int, events: bool = True) -> dict[str, Any]:
         """Episode ``i`` as a :mod:`vbs_gym.plot` trace (its live steps), with its events:
@@ -126,10 +146,35 @@ the first such step, the trace's "arrived" event marks it, and success needs the
 it."""
 
 
-def first_arrival(depth_error: np.ndarray) -> int | None:
-    """The index of the first step whose depth error is within :data:`ARRIVAL_BAND_M`, or None."""
-    near = np.flatnonzero(np.abs(depth_error) <= ARRIVAL_BAND_M)
+def first_arrival(depth_error: np.ndarray, band: float = ARRIVAL_BAND_M) -> int | None:
+    """The index of the first step whose depth error is within ``band`` (default
+    :data:`ARRIVAL_BAND_M`), or None."""
+    near = np.flatnonzero(np.abs(depth_error) <= band)
     return int(near[0]) if near.size else None
+
+
+def objective_metrics(tr: Traces) -> dict[str, np.ndarray]:
+    """The :data:`OBJECTIVES` of every episode (arrays over episodes), from the true-state
+    traces: the steps before the first arrival times the control period, the squared error
+    (up to the band) over the steps from it, the energy, and each objective's termination
+    cost where the episode terminated."""
+    steps, n = tr.depth.shape
+    period = float(tr.time[0])
+    band = float(tr.arrival_band)
+    err = tr.depth - tr.target[None, :]
+    out = {name: np.zeros(n) for name in OBJECTIVES}
+    for i in range(n):
+        e = err[tr.live[:, i], i]
+        arrival = first_arrival(e, band)
+        before = e.size if arrival is None else arrival
+        out["arrival_time_s"][i] = before * period
+        hover = np.minimum(np.abs(e[before:]), band)
+        out["hover_error_m2s"][i] = float(np.sum(hover * hover * period))
+        out["energy_j"][i] = float(np.sum(tr.energy[tr.live[:, i], i]))
+    if tr.terminated is not None:
+        for name, cost in zip(OBJECTIVES, tr.termination_costs):
+            out[name][tr.terminated] += cost
+    return out
 
 
 def count_reversals(flow: np.ndarray, threshold: float) -> int:
@@ -176,7 +221,7 @@ def aggregate(per_episode: dict[str, Any]) -> dict[str, Any]:
     means of :data:`METRICS`, :data:`ROBUST_METRICS` and ``<m>_ci95`` of :data:`CI_METRICS`
     (None where no episode has the metric)."""
     row: dict[str, Any] = {}
-    for m in METRICS:
+    for m in OBJECTIVES + METRICS:
         v = np.asarray(per_episode[m], dtype=float)
         row[m] = _finite_or_none(float(np.nanmean(v))) if np.isfinite(v).any() else None
     rmse = np.asarray(per_episode["depth_rmse_m"], dtype=float)
@@ -237,6 +282,7 @@ def episode_metrics(tr: Traces, returns: np.ndarray, terminated: np.ndarray) -> 
     at_limit = np.sum((tank | pressure) & tr.live, axis=0) * period
     success = final_ok & ~terminated
     return {
+        **objective_metrics(tr),
         "depth_rmse_m": rmse,
         "overshoot_m": over,
         "settling_time_s": settle,

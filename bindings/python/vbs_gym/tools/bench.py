@@ -8,7 +8,7 @@ a shared machine):
   ``throughput`` example runs, called once per run through ``_core.rust_throughput``),
 - ``vector``: the native ``VectorEnv`` (:class:`vbs_gym.vector.VBSHoverVectorEnv`) from Python,
 - ``sb3``: the SB3 adapter (:class:`vbs_gym.sb3.VBSVecEnv`),
-- ``sync``: Gymnasium's ``SyncVectorEnv`` over ``gym.make("VBSHover-v0")``,
+- ``sync``: Gymnasium's ``SyncVectorEnv`` over ``gym.make("VBSHover-v1")``,
 - ``numpy``: a plain NumPy-vectorised implementation of the same plant
   (:mod:`vbs_gym.tools.numpy_plant`),
 
@@ -186,7 +186,7 @@ def prepare_sync(n: int, target_s: float) -> _Prepared:
 
     import vbs_gym  # noqa: F401  (registers the ids)
 
-    env = gym.vector.SyncVectorEnv([lambda: gym.make("VBSHover-v0") for _ in range(n)])
+    env = gym.vector.SyncVectorEnv([lambda: gym.make("VBSHover-v1") for _ in range(n)])
     env.reset(seed=0)
     a = _actions(n)
     return _python_run(lambda: env.step(a), target_s, close=env.close)
@@ -208,7 +208,7 @@ def call_overhead(target_s: float, repeats: int) -> dict[str, float]:
     from .. import _core
 
     out = {}
-    env = gym.make("VBSHover-v0")
+    env = gym.make("VBSHover-v1")
     env.reset(seed=0)
     a = _actions(1)[0]
     p = _python_run(lambda: env.step(a), target_s, 1_000_000)

@@ -103,7 +103,7 @@ def auv_open_loop(total: float, seconds: float) -> dict[str, Any]:
         return cmd
 
     del fill
-    tr = _run("vbs_gym:VBSHover-v0", kw, fill_exact, int(round(seconds / 0.1)))
+    tr = _run("vbs_gym:VBSHover-v1", kw, fill_exact, int(round(seconds / 0.1)))
     tot = tr["ballast"].sum(axis=1)
     reached = np.flatnonzero(tot >= total - 1e-3)
     t_fill = float(tr["time"][reached[0]]) if reached.size else math.nan
@@ -122,7 +122,7 @@ def auv_closed_loop(plant: dict, design: dict, mode: str, period: float, seconds
     design = _config.merge_params(design, timing)
     pol = LQR(params=design, sensor_noise=False, mode=mode)
     tr = _run(
-        "vbs_gym:VBSHover-v0",
+        "vbs_gym:VBSHover-v1",
         {"params": plant, "sensor_noise": False},
         lambda k, obs, info: pol(obs),
         int(round(seconds / period)),
@@ -169,7 +169,7 @@ def buoy_open_loop(excess: float, seconds: float) -> dict[str, Any]:
         left = excess - b
         return [0.0 if left <= 1e-6 else min(1.0, left / (max_flow * 0.1))]
 
-    tr = _run("vbs_gym:VBSBuoy-v0", {"params": params, "sensor_noise": False, "sea": True}, fill, int(round(seconds / 0.1)))
+    tr = _run("vbs_gym:VBSBuoy-v1", {"params": params, "sensor_noise": False, "sea": True}, fill, int(round(seconds / 0.1)))
     p = _config.resolve("reproduce", "buoy", sea=True).params
     b = p["buoy"]
     rho = p["water"]["density"]
@@ -195,7 +195,7 @@ def _tank_run(excess: float, turn_depth: float, seconds: float, crush: float | N
             return [0.0]
         return [float(np.clip(left / (max_flow * 0.1), -1.0, 1.0))]
 
-    return _run("vbs_gym:VBSBuoy-v0", {"params": params, "sensor_noise": False}, ctl, int(round(seconds / 0.1)))
+    return _run("vbs_gym:VBSBuoy-v1", {"params": params, "sensor_noise": False}, ctl, int(round(seconds / 0.1)))
 
 
 def buoy_tank_test(excess: float = 0.5, turn_depth: float = 2.0, seconds: float = 60.0) -> dict[str, Any]:

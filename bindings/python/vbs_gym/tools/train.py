@@ -42,8 +42,8 @@ from typing import Any
 
 import numpy as np
 
-HELP = "train a PPO or SAC policy (Stable-Baselines3) on VBSHover-v0"
-ENV_ID = "VBSHover-v0"
+HELP = "train a PPO or SAC policy (Stable-Baselines3) on VBSHover-v1"
+ENV_ID = "VBSHover-v1"
 #: The packaged hyperparameter files (``agents/configs`` in the repository links here).
 CONFIG_DIR = Path(__file__).resolve().parent / "configs"
 
@@ -582,6 +582,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="train_sb3", description="train PPO or SAC on VBSHover-v0")
+    p = argparse.ArgumentParser(prog="train_sb3", description="train PPO or SAC on VBSHover-v1")
     add_arguments(p)
     return run(p.parse_args(argv))

@@ -1,9 +1,9 @@
-"""Train PPO with torchrl on VBSHover-v0: GymWrapper over the native vector env.
+"""Train PPO with torchrl on VBSHover-v1: GymWrapper over the native vector env.
 
     python agents/train_torchrl.py --config agents/configs/torchrl_ppo.yaml --out runs/torchrl --seed 0
     python -m vbs_gym.tools.train_torchrl --timesteps 1e6     # the packaged configs/torchrl_ppo.yaml
 
-The environment is ``GymWrapper(gym.make_vec("VBSHover-v0", num_envs=N,
+The environment is ``GymWrapper(gym.make_vec("VBSHover-v1", num_envs=N,
 autoreset_mode="SameStep", ...))`` (the Rust core steps the batch), with a ``RewardScaling``
 and a ``StepCounter`` transform. The training envs hand torchrl only the true final observations
 of the info (:class:`FinalObservationInfo`): training reads nothing else of it, and converting
@@ -195,7 +195,7 @@ def make_env(n_envs: int, env_kwargs: dict, reward_scale: float, seed: int, *, n
     kw = dict(env_kwargs)
     if isinstance(kw.get("target_depth"), list):
         kw["target_depth"] = tuple(kw["target_depth"])
-    vec = gym.make_vec("VBSHover-v0", num_envs=n_envs, autoreset_mode="SameStep", **kw)
+    vec = gym.make_vec("VBSHover-v1", num_envs=n_envs, autoreset_mode="SameStep", **kw)
     if stagger:
         vec = StaggeredStart(vec, vec.max_episode_steps, seed=seed)
     vec = FinalObservationInfo(vec)
@@ -476,7 +476,7 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description="PPO (torchrl) on VBSHover-v0")
+    p = argparse.ArgumentParser(description="PPO (torchrl) on VBSHover-v1")
     p.add_argument("--config", default=None, help="hyperparameter YAML (default: the packaged configs/torchrl_ppo.yaml)")
     p.add_argument("--timesteps", type=float, default=None)
     p.add_argument("--out", default="runs/torchrl")

@@ -1,8 +1,8 @@
-# PPO on VBSHover-v0 (rl-zoo3 layout; the keys below n_timesteps..policy_kwargs are rl-zoo3's,
+# PPO on VBSHover-v1 (rl-zoo3 layout; the keys below n_timesteps..policy_kwargs are rl-zoo3's,
 # env_kwargs / termination_penalty / stagger / eval_* / checkpoint_freq are vbs_gym.tools.train's).
 # A plain MLP policy. Tried with seed 0 and stopped at 2.5 M steps (7.8 min): at 2 M steps it
 # dived part of the way (nominal return -3940; the LQR's is -690) and had not reached 60 m.
-VBSHover-v0:
+VBSHover-v1:
   n_envs: 128                # one native batch (VBSVecEnv), stepped together by the Rust core
   n_timesteps: !!float 1.2e7
   policy: 'MlpPolicy'

@@ -1,9 +1,9 @@
-# PPO on VBSHover-v0 tuning the paper's LQR gains (rl-zoo3 layout; see ppo.yaml for our keys).
+# PPO on VBSHover-v1 tuning the paper's LQR gains (rl-zoo3 layout; see ppo.yaml for our keys).
 # The policy's action mean is clip((G * exp(20 S)) obs, -1, 1): G the digital LQR on the scaled
 # observation (so the untrained policy is the LQR), S (2 x 9) learned element-wise log scales
 # (vbs_gym.policies.ResidualLQRPolicy with learn_gain=True, residual=False); Gaussian exploration
 # with a learned std; the critic is an MLP. The env's own reward (default weights).
-VBSHover-v0:
+VBSHover-v1:
   n_envs: 128
   n_timesteps: !!float 6e6
   policy: 'ResidualLQRPolicy'

@@ -1,6 +1,6 @@
 # Second stage of ppo_lqr_gains.yaml: started from its model (--init-from), the same policy
 # and hyperparameters with five times the energy weight in the training reward, for 4e6 steps.
-VBSHover-v0:
+VBSHover-v1:
   n_envs: 128
   n_timesteps: !!float 4e6
   policy: 'ResidualLQRPolicy'
@@ -19,7 +19,7 @@ VBSHover-v0:
   env_kwargs:
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
-    reward_weights: {energy: 0.5}  # five times the default energy weight (depth and pitch as default)
+    reward_weights: {energy: 0.5}  # half the default energy weight (arrival time and hover error at 1)
   termination_penalty: 500.0
   stagger: true
   eval_freq: 500000

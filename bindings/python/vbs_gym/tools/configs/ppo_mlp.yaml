@@ -1,8 +1,8 @@
-# PPO with SB3's plain MlpPolicy on VBSHover-v0 (rl-zoo3 layout; see ppo.yaml for the keys of
+# PPO with SB3's plain MlpPolicy on VBSHover-v1 (rl-zoo3 layout; see ppo.yaml for the keys of
 # vbs_gym.tools.train). No custom feature extractor and no LQR structure: the env's default
 # observation (fine-scale depth error and heave velocity, last command, depth-error integral)
 # and its termination cost are what make this learnable (docs/model.md section 12).
-VBSHover-v0:
+VBSHover-v1:
   n_envs: 64                 # one native batch (VBSVecEnv)
   n_timesteps: !!float 8e6
   policy: 'MlpPolicy'

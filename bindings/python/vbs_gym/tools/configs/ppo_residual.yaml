@@ -1,4 +1,4 @@
-# PPO residual over the paper's LQR on VBSHover-v0 (rl-zoo3 layout; see ppo.yaml for our keys).
+# PPO residual over the paper's LQR on VBSHover-v1 (rl-zoo3 layout; see ppo.yaml for our keys).
 # An experiment, not the shipped policy: with these settings (seed 2) the nominal RMSE went from
 # the LQR's 0.32 m to 0.43 m in 1.5 M steps for 3 % less energy, and the run was stopped; the
 # earlier variants (depth weight 2, gamma 0.995, lr 1e-4 without learned gains) did no better.
@@ -6,7 +6,7 @@
 # on the observation scaled element-wise by exp(10 S), S learned (vbs_gym.policies.ResidualLQRPolicy,
 # learn_gain=True): the untrained policy is the LQR, and PPO learns the gains and a nonlinear
 # correction (energy: the LQR chatters on sensor noise and expels deep).
-VBSHover-v0:
+VBSHover-v1:
   n_envs: 128
   n_timesteps: !!float 6e6
   policy: 'ResidualLQRPolicy'
@@ -25,7 +25,7 @@ VBSHover-v0:
   env_kwargs:
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
-    reward_weights: {energy: 0.3}  # three times the default energy weight (depth and pitch as default)
+    reward_weights: {energy: 0.3}  # 0.3 of the default energy weight (arrival time and hover error at 1)
   termination_penalty: 500.0
   stagger: true
   eval_freq: 500000

@@ -1,6 +1,6 @@
-# PPO with Ray RLlib (new API stack) on VBSHover-v0: the native vector env in each env runner
+# PPO with Ray RLlib (new API stack) on VBSHover-v1: the native vector env in each env runner
 # (gym_env_vectorize_mode="vector_entry_point", next-step autoreset). agents/train_rllib.py.
-VBSHover-v0:
+VBSHover-v1:
   num_env_runners: 2
   num_envs_per_env_runner: 64
   iterations: 100

@@ -1,5 +1,5 @@
-# SAC on VBSHover-v0 (rl-zoo3 layout; see ppo.yaml for the keys of vbs_gym.tools.train).
-VBSHover-v0:
+# SAC on VBSHover-v1 (rl-zoo3 layout; see ppo.yaml for the keys of vbs_gym.tools.train).
+VBSHover-v1:
   n_envs: 16
   n_timesteps: !!float 1e6
   policy: 'MlpPolicy'

@@ -1,4 +1,4 @@
-# SAC with SB3's plain MlpPolicy on VBSHover-v0 (rl-zoo3 layout; see ppo.yaml for the keys of
+# SAC with SB3's plain MlpPolicy on VBSHover-v1 (rl-zoo3 layout; see ppo.yaml for the keys of
 # vbs_gym.tools.train). No custom feature extractor, no LQR structure; the environment settings
 # of ppo_mlp.yaml (heave/trim set-points through the cubic map, targets in [10, 62] m, 600-step
 # episodes) plus exploring starts, a gentler ballast loop and command smoothing
@@ -15,7 +15,7 @@
 # - Checkpoints every 0.2 M steps: the shipped sac_mlp.zip is seed 1's at 1.0 M steps.
 # Result (seeds 1-4, 1.2 M steps, about 29 minutes each on one core): not robust; one seed meets
 # every target at one checkpoint, none at its last evaluation; docs/agents.md.
-VBSHover-v0:
+VBSHover-v1:
   n_envs: 16
   n_timesteps: !!float 1.2e6   # about 30 minutes on one core here (gradient-bound)
   policy: 'MlpPolicy'

@@ -1,5 +1,5 @@
-# PPO with torchrl on VBSHover-v0 (GymWrapper over the native vector env, same-step autoreset).
-VBSHover-v0:
+# PPO with torchrl on VBSHover-v1 (GymWrapper over the native vector env, same-step autoreset).
+VBSHover-v1:
   n_envs: 64
   n_timesteps: !!float 2e6
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)

@@ -1,4 +1,4 @@
-# PPO with torchrl on VBSHover-v0 (GymWrapper over the native vector env, same-step autoreset),
+# PPO with torchrl on VBSHover-v1 (GymWrapper over the native vector env, same-step autoreset),
 # a plain MLP actor and critic (no feature extractor, no LQR structure), with the environment
 # settings of ppo_mlp.yaml: heave/trim ballast set-points through the cubic map. The trainer keys
 # (vbs_gym.tools.train_torchrl) make it the recipe SB3's PPO runs: a running observation
@@ -7,7 +7,7 @@
 # orthogonal initialisation and SB3's unsquashed Gaussian. Without the normaliser, the schedule,
 # the loss and SB3's initialisation this trainer did not learn through the cubic map in 7 M
 # frames (docs/agents.md, "Per seed").
-VBSHover-v0:
+VBSHover-v1:
   n_envs: 64
   # 9.01 M frames with its evaluations: 12-14 min on the faster of the two AVX2 hosts measured, 23 on
   # the slower, two runs at a time on the 2-core machine. At 7 M frames (agents/curves/trials/
