@@ -16,9 +16,9 @@ export PYO3_PYTHON := $(abspath $(PY))
 export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 
-.PHONY: test test-rust test-python lint demo bench venv develop clean fuzz-smoke test-rllib
+.PHONY: test test-rust test-python lint demo bench venv develop clean fuzz-smoke test-rllib test-morl
 
-test: develop lint test-rust fuzz-smoke test-python test-rllib
+test: develop lint test-rust fuzz-smoke test-python test-rllib test-morl
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -71,6 +71,25 @@ $(RLLIB_STAMP): pyproject.toml | $(STAMP)
 test-rllib: develop $(RLLIB_STAMP)
 	$(RLLIB_PY) -m pytest tests/test_rllib.py -p no:cacheprovider
 
+# The multi-objective tests (tests/test_morl.py: MO-Gymnasium's make, LinearReward and
+# MORecordEpisodeStatistics, and a short morl-baselines CAPQL run) in a third venv: MO-Gymnasium
+# depends on pygame-ce, which would overwrite .venv's pygame (the same package folder). The
+# package is not built again (a .pth file, as for .venv-rllib). morl-baselines' pycddlib builds
+# from source (gcc and CPython's headers). torch is the test extra's pin (uv's cache has it).
+MORL_VENV := .venv-morl
+MORL_PY := $(MORL_VENV)/bin/python
+MORL_STAMP := $(MORL_VENV)/.installed
+MORL_PINS := "mo-gymnasium==1.3.3" "morl-baselines==1.3.0" "gymnasium==1.4.0" "torch==2.15.0" numpy pytest pyyaml
+
+$(MORL_STAMP): pyproject.toml | $(STAMP)
+	test -x $(MORL_PY) || $(UV) venv -q $(MORL_VENV) --python $(PY)
+	$(UV) pip install -q --python $(MORL_PY) $(MORL_PINS)
+	echo "$(abspath bindings/python)" > "$$($(MORL_PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/vbs_gym_src.pth"
+	touch $@
+
+test-morl: develop $(MORL_STAMP)
+	$(MORL_PY) -m pytest tests/test_morl.py -p no:cacheprovider
+
 # The shipped policy (agents/policies/, see its README) beside the LQR, the LQG and the PID on the
 # eval suite: prints the table, writes runs/demo/eval.json and trace plots runs/demo/trace_*.png.
 DEMO_POLICY := agents/policies/ppo_lqr_gains.zip@agents/policies/ppo_lqr_gains_vecnormalize.pkl
@@ -94,4 +113,4 @@ bench: develop
 
 clean:
 	cargo clean
-	rm -rf $(VENV) .venv-rllib
+	rm -rf $(VENV) .venv-rllib .venv-morl

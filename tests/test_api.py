@@ -92,12 +92,13 @@ def test_keyword_arguments_reach_the_core():
         target_depth=(20.0, 40.0),
         sensor_noise=False,
         obs_mode="state",
-        reward_weights={"energy": 0.5, "pitch": 0.0},
+        reward_weights={"energy": 0.5, "hover_error": 0.0},
+        preference="fixed",
     )
     p = env.params
     assert p["episode"]["target_depth_range"] == [20.0, 40.0]
     assert p["sensors"]["enabled"] is False and p["observation"]["mode"] == "state"
-    assert p["reward"]["energy_weight"] == 0.5 and p["reward"]["pitch_weight"] == 0.0
+    assert p["reward"]["weights"] == [1.0, 0.0, 0.5] and p["reward"]["preference"] == "fixed"
     depths = set()
     for s in range(5):
         env.reset(seed=s)

@@ -165,7 +165,7 @@ def test_bad_keyword_values(tmp_path):
         (dict(target_depth=(30.0, 10.0)), ParameterError, "low <= high"),
         (dict(obs_mode="pixels"), ParameterError, "obs_mode"),
         (dict(sensor_noise="yes"), ParameterError, "sensor_noise"),
-        (dict(reward_weights={"depht": 1.0}), ParameterError, "did you mean 'depth'"),
+        (dict(reward_weights={"enrgy": 1.0}), ParameterError, "did you mean 'energy'"),
         (dict(render_mode="ascii"), OptionError, "render_mode"),
         (dict(max_episode_steps=0), OptionError, "max_episode_steps"),
         (dict(params=str(tmp_path / "missing.json")), ParameterError, "cannot read"),

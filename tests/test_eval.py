@@ -193,8 +193,12 @@ def test_aggregate_on_a_fixed_sample():
         "failure": np.array([0.0, 0.0, 0.0, 1.0]),
         "pump_reversals": np.array([2.0, 4.0, 6.0, 8.0]),
         "time_at_limit_s": np.array([0.0, 0.0, 10.0, 30.0]),
+        "arrival_time_s": np.array([200.0, 250.0, 300.0, 1200.0]),
+        "hover_error_m2s": np.array([10.0, 20.0, 30.0, 0.0]),
+        "energy_j": np.array([3600.0, 7200.0, 10800.0, 14400.0]),
     }
     row = aggregate(per)
+    assert row["arrival_time_s"] == 487.5 and row["hover_error_m2s"] == 15.0 and row["energy_j"] == 9000.0
     assert row["depth_rmse_m"] == pytest.approx(0.2)
     assert row["depth_rmse_std_m"] == pytest.approx(0.1)
     assert row["depth_rmse_cvar50_m"] == pytest.approx(0.25)

@@ -56,9 +56,10 @@ def test_lqr_then_crash_is_worse_than_the_lqr_for_every_gamma():
     crash, crash_term, crash_terms = _lqr_episode(400)
     assert not lqr_term and crash_term
     assert max(lqr_terms) == 0.0
-    cost = _core.termination_cost(None, "auv")
-    assert crash_terms[-1] == cost and sum(crash_terms) == cost
-    assert cost == pytest.approx(1201 * sum(_core.step_cost_bounds(None, "auv")))
+    o = _core.objective_params(None, "auv")
+    cost = sum(c / s for c, s in zip(o["termination_costs"], o["scales"]))  # at the default weights, all 1
+    assert crash_terms[-1] == pytest.approx(cost, rel=1e-15) and sum(crash_terms) == crash_terms[-1]
+    assert o["termination_costs"] == pytest.approx([1201 * b for b in o["bounds"]])
     for gamma in (0.99, 0.995, 0.999, 1.0):
         assert _discounted(crash, gamma) < _discounted(lqr, gamma), gamma
 
@@ -66,18 +67,20 @@ def test_lqr_then_crash_is_worse_than_the_lqr_for_every_gamma():
 def test_the_termination_cost_follows_the_episode_length_and_can_be_set():
     short = vbs_gym.VBSHoverEnv(max_episode_steps=600)
     assert short.config.params["episode"]["max_time"] == 600.0
-    bounds = _core.step_cost_bounds(json.dumps(short.config.params), "auv")
-    assert _core.termination_cost(json.dumps(short.config.params), "auv") == pytest.approx(601 * sum(bounds))
-    env = gym.make("VBSHover-v1", params={"reward": {"termination_cost": 50.0}}, sensor_noise=False)
+    o = _core.objective_params(json.dumps(short.config.params), "auv")
+    assert o["termination_costs"] == pytest.approx([601 * b for b in o["bounds"]])
+    env = gym.make("VBSHover-v1", params={"reward": {"termination_cost": [50.0, 60.0, 7000.0]}}, sensor_noise=False)
     env.reset(seed=0)
     for _ in range(400):
         _, r, term, trunc, info = env.step(np.ones(2, np.float32))
         if term:
             break
-    assert term and info["reward_termination"] == 50.0
-    assert r == pytest.approx(-(info["reward_depth"] + info["reward_energy"] + info["reward_pitch"] + 50.0))
+    # Each objective charged its own cost (over its scale, 1 s, 1 m^2 s, 500 J), on top of the step's.
+    assert term and info["reward_termination"] == pytest.approx(50.0 + 60.0 + 7000.0 / 500.0)
+    assert r == pytest.approx(info["vector_reward"].sum())
+    assert info["vector_reward"][2] <= -14.0 and info["vector_reward"][0] <= -50.0
     with pytest.raises(vbs_gym.ParameterError, match="reward.termination_cost"):
-        gym.make("VBSHover-v1", params={"reward": {"termination_cost": -1.0}})
+        gym.make("VBSHover-v1", params={"reward": {"termination_cost": [0.0, -1.0, 0.0]}})
 
 
 def test_the_pitch_limit_ends_the_episode_like_a_crash():
@@ -88,7 +91,7 @@ def test_the_pitch_limit_ends_the_episode_like_a_crash():
         if term:
             break
     assert term and abs(info["pitch"]) >= math.radians(30) and info["depth"] < 100
-    assert info["reward_termination"] > 1e4
+    assert info["reward_termination"] > 2900.0
     with pytest.raises(vbs_gym.ParameterError, match="episode.pitch_limit"):
         gym.make("VBSHover-v1", params={"episode": {"pitch_limit": 0.0}})
 

@@ -386,7 +386,7 @@ class VBSHoverEnv(_VBSEnv):
     sum), in ``info["reward_weights"]``. ``mo-vbs-hover-v1`` returns the vector itself
     (MO-Gymnasium's API); ``VBSHover-v1`` is its linear scalarisation. On the step that
     terminates the episode each objective is charged (horizon steps + 1) x its largest
-    per-step cost (``info["reward_termination"]`` holds the scalar charge, 2,946 for 1200 steps
+    per-step cost (``info["reward_termination"]`` holds the scalar charge, 2,958 for 1200 steps
     at the default weights): in every objective no terminated episode does as well as any
     episode that survives, and at the step where an episode ends, ending is worth less than
     going on, for every discount factor. The pitch is not scored: the pitch limit ends the

@@ -95,8 +95,11 @@ def run_policy(
     seed: int,
     max_episode_steps: int | None = None,
     progress: Callable[[int], None] | None = None,
+    reset_options: Mapping[str, Any] | None = None,
 ) -> tuple[dict[str, Any], Traces]:
-    """Run ``episodes`` episodes at once through the native vector env; metrics and traces."""
+    """Run ``episodes`` episodes at once through the native vector env; metrics and traces.
+    ``reset_options`` go to the reset (``{"weights": [...]}`` for a preference-conditioned
+    policy)."""
     kw = dict(env_kwargs)
     if max_episode_steps is not None:
         kw["max_episode_steps"] = int(max_episode_steps)
@@ -105,7 +108,7 @@ def run_policy(
         policy = factory(envs)
         steps = envs.max_episode_steps
         period = envs.config.control_period
-        obs, info = envs.reset(seed=seed)
+        obs, info = envs.reset(seed=seed, options=None if reset_options is None else dict(reset_options))
         target = np.asarray(envs.target_depths, dtype=float).copy()
         policy.reset(np.ones(episodes, dtype=bool))
         depth = np.full((steps, episodes), np.nan)
@@ -273,6 +276,7 @@ def evaluate(
     progress: bool | None = None,
     keep_traces: bool = False,
     plots: str | os.PathLike | None = None,
+    reset_options: Mapping[str, Any] | None = None,
 ) -> EvalResult:
     """Run each policy on each scenario (``episodes`` episodes at once, seeds ``seed + i``,
     the same for every policy) and return the mean metrics (see the module docstring).
@@ -281,7 +285,8 @@ def evaluate(
     ``"module:function"``) or callables. ``scenarios``: names from :data:`SCENARIOS` (all by
     default). ``env_kwargs``: keyword arguments every scenario starts from. ``progress``: a
     progress bar on stderr (default: when stderr is a terminal). ``plots``: a directory for
-    trace plots.
+    trace plots. ``reset_options``: options of every run's reset (``{"weights": [w1, w2, w3]}``
+    for a preference-conditioned policy, with ``env_kwargs={"preference": "simplex"}``).
     """
     if isinstance(policies, (str, bytes)) or callable(policies):
         policies = [policies]
@@ -314,7 +319,7 @@ def evaluate(
                 kw = policy_kwargs_over(scenario_kwargs(s, env_kwargs), getattr(factory, "env_kwargs", {}))
                 bar.describe(f"{name} / {s}")
                 t1 = time.perf_counter()
-                per_ep, tr = run_policy(factory, kw, episodes, seed, max_episode_steps, bar)
+                per_ep, tr = run_policy(factory, kw, episodes, seed, max_episode_steps, bar, reset_options)
                 row: dict[str, Any] = {"policy": name, "scenario": s, "episodes": episodes}
                 row.update(aggregate(per_ep))
                 row["arrived_rate"] = float(np.mean(np.isfinite(per_ep["depth_rmse_m"])))

@@ -47,13 +47,15 @@ TUNED = {
 #: Every policy name the evaluation knows besides files and module functions.
 NAMED = BASELINES + tuple(TUNED) + ("mpc",)
 
-_SWEEP = re.compile(r"^(lqr|lqg)_r([0-9]+(?:\.[0-9]*)?(?:e[+-]?[0-9]+)?)$|^pid_db([0-9]+(?:\.[0-9]*)?)$")
+_NUMBER = r"([0-9]+(?:\.[0-9]*)?(?:e[+-]?[0-9]+)?)"
+_SWEEP = re.compile(rf"^(lqr|lqg)_r{_NUMBER}$|^pid_db{_NUMBER}$|^pid_g{_NUMBER}$")
+_MPC_SWEEP = re.compile(rf"^mpc_e{_NUMBER}$")
 
 
 #: The environment keywords a trained policy depends on (what its action means): a policy file
 #: names them (an SB3 zip's ``vbs_env_kwargs``, a torch module's attribute) so that the
 #: evaluation builds the environments it was trained on.
-POLICY_ENV_KEYS = ("action_mode", "setpoint_exponent", "params")
+POLICY_ENV_KEYS = ("action_mode", "setpoint_exponent", "preference", "params")
 
 #: The parameter sections a trained policy depends on, carried under ``params``: what its
 #: observation entries (their scales) and its action (the ballast loop's gain and dead band, the
@@ -81,7 +83,15 @@ def baseline_kwargs(spec: str) -> tuple[str, dict[str, Any]] | None:
         if not scale > 0:
             raise OptionError(f"{spec!r}: the R scale must be positive")
         return m.group(1), {"r": [x * scale for x in PAPER_R]}
-    return "pid", {"gains": {"ballast_deadband": float(m.group(3))}}
+    if m.group(3) is not None:
+        return "pid", {"gains": {"ballast_deadband": float(m.group(3))}}
+    from ..baselines import PID
+
+    scale = float(m.group(4))
+    if not scale > 0:
+        raise OptionError(f"{spec!r}: the PID gain scale must be positive")
+    defaults = PID(num_envs=1).gains
+    return "pid", {"gains": {k: defaults[k] * scale for k in ("depth_kp", "depth_ki", "depth_kd")}}
 
 
 class BatchPolicy:
@@ -283,6 +293,11 @@ def policy_factory(spec: Any, vecnormalize: str | None = None) -> tuple[str, Cal
         from ..mpc import mpc_factory
 
         return "mpc", mpc_factory()
+    m = _MPC_SWEEP.match(spec.lower())
+    if m is not None:
+        from ..mpc import mpc_factory
+
+        return spec.lower(), mpc_factory(energy_weight=float(m.group(1)))
     named = baseline_kwargs(spec)
     if named is not None:
         return spec.lower(), _baseline_factory(named[0], named[1], spec.lower())
@@ -303,6 +318,7 @@ def policy_factory(spec: Any, vecnormalize: str | None = None) -> tuple[str, Cal
             raise OptionError(f"cannot import the policy {spec!r}: {e}") from e
         return spec, _callable_factory(fn, spec)
     raise OptionError(
-        f"unknown policy {spec!r}: use {', '.join(NAMED)}, a sweep point (lqr_r30, lqg_r1000, pid_db0.02), "
+        f"unknown policy {spec!r}: use {', '.join(NAMED)}, a sweep point (lqr_r30, lqg_r1000, pid_db0.02, "
+        "pid_g1.4, mpc_e2), "
         "an SB3 .zip, a torch .pt file or 'module:function'"
     )

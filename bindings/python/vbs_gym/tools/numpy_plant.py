@@ -12,7 +12,8 @@ vectorised over N environments with NumPy arrays:
 - classic RK4 at 0.2 s, five physics steps per 1 s control step (the default), the surface condition,
 - observation from the true state (scaled and clipped, float32, with the learning entries: fine
   depth error and heave velocity, last command, depth-error integral) and the default reward
-  (bounded terms, the termination cost, the pitch limit).
+  (the three objectives' costs with the arrival flag, bounded, the termination costs, the pitch
+  limit).
 
 No sensor noise (the Rust core in the benchmark does draw it, so this side does less work).
 The ``numpy`` row of ``vbs-gym bench`` (:mod:`vbs_gym.tools.bench`); ``tests/test_bench.py``
@@ -46,9 +47,12 @@ TARGET = 60.0
 OBS_SCALES = np.array([100.0, 100.0, 0.5, np.deg2rad(30.0), 0.1, CAP, CAP, QMAX, QMAX])
 FINE_DEPTH, FINE_VELOCITY, INTEGRAL_BAND, INTEGRAL_LIMIT = 1.0, 0.05, 3.0, 100.0
 PITCH_LIMIT = np.deg2rad(30.0)
-# docs/model.md section 12: the per-step bounds and the termination cost at the defaults.
-BOUNDS = np.array([CRUSH / 10.0, 0.1 * 2 * (P0 + P_RATED * QMAX / (RHO0 * ETA)) / 100.0, 0.1 * 3.0])
-TERMINATION_COST = (MAX_STEPS + 1) * BOUNDS.sum()
+# docs/model.md section 12: the objectives' scales (arrival time s, hover error m^2 s, energy J),
+# per-step bounds and termination costs at the defaults, the arrival band (m), weights 1.
+BAND = 1.0
+SCALES = np.array([1.0, 1.0, 500.0])
+BOUNDS = np.array([1.0, BAND * BAND, 2 * (P0 + P_RATED * QMAX / (RHO0 * ETA))])
+TERMINATION_COSTS = (MAX_STEPS + 1) * BOUNDS
 
 
 def radius(s):
@@ -121,6 +125,7 @@ class NumpyAUV:
             self.steps = np.zeros(n)
             self.last_cmd = np.zeros((2, n))
             self.integral = np.zeros(n)
+            self.arrived = np.zeros(n, dtype=bool)
         else:
             self.s[:, mask] = 0.0
             for a in (self.flow, self.valve, self.switch_left, self.switch_to):
@@ -128,6 +133,7 @@ class NumpyAUV:
             self.steps[mask] = 0.0
             self.last_cmd[:, mask] = 0.0
             self.integral[mask] = 0.0
+            self.arrived[mask] = False
         return self.observation()
 
     def observation(self):
@@ -268,9 +274,13 @@ class NumpyAUV:
         e = s[3] - TARGET
         self.integral = np.where(np.abs(e) < INTEGRAL_BAND,
                                  np.clip(self.integral + e, -INTEGRAL_LIMIT, INTEGRAL_LIMIT), self.integral)
-        terms = np.stack([np.abs(e) / 10.0, 0.1 * energy / 100.0, 0.1 * np.abs(s[2]) / np.deg2rad(10.0)])
+        self.arrived |= np.abs(e) <= BAND
+        hover = np.minimum(np.abs(e), BAND)
+        costs = np.stack([np.where(self.arrived, 0.0, 1.0), np.where(self.arrived, hover * hover, 0.0),
+                          np.minimum(energy, BOUNDS[2])])
         terminated = (s[3] >= CRUSH) | (np.abs(s[2]) >= PITCH_LIMIT)
-        reward = -(np.minimum(terms, BOUNDS[:, None]).sum(axis=0) + np.where(terminated, TERMINATION_COST, 0.0))
+        costs = costs + np.where(terminated, TERMINATION_COSTS[:, None], 0.0)
+        reward = -(costs / SCALES[:, None]).sum(axis=0)
         truncated = self.steps >= MAX_STEPS
         obs = self.observation()
         done = terminated | truncated
