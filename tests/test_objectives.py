@@ -173,3 +173,57 @@ def test_v0_ids_build_v1_with_a_deprecation_warning():
     assert any(issubclass(w.category, DeprecationWarning) and "VBSHover-v1" in str(w.message) for w in caught)
     assert isinstance(env.unwrapped, vbs_gym.VBSHoverEnv)
     assert vec.config.base == "buoy_sea"
+
+
+def test_the_residual_mode_with_a_zero_action_is_the_tuned_lqg():
+    """The LQG runs beside the step: a zero residual follows the tuned LQG baseline's trajectory
+    (which applies its commands through the float32 action space: they differ by that rounding,
+    some 1e-8 m)."""
+    from vbs_gym.baselines import LQG, PAPER_R
+
+    for kw in ({}, {"target_depth": (10.0, 60.0)}, {"params": {"randomization": {"enabled": True}}}):
+        base = gym.make_vec("VBSHover-v1", num_envs=4, **kw)
+        res = gym.make_vec("VBSHover-v1", num_envs=4, action_mode="residual", **kw)
+        lqg = LQG(base, r=[x * 300.0 for x in PAPER_R])
+        ob, _ = base.reset(seed=11)
+        orr, _ = res.reset(seed=11)
+        lqg.reset()
+        worst = 0.0
+        for _ in range(600):
+            ob, _, _, _, ib = base.step(lqg(ob))
+            orr, _, _, _, ir = res.step(np.zeros((4, 2)))
+            worst = max(worst, float(np.abs(ib["depth"] - ir["depth"]).max()))
+        assert worst < 1e-6, kw
+        assert np.abs(ib["depth_error"]).max() < 3.0  # and it is near the target
+    # A residual moves the pumps: full flooding on top of the LQG sinks faster.
+    res.reset(seed=0)
+    for _ in range(30):
+        _, _, _, _, info = res.step(np.ones((4, 2)))
+    assert np.all(info["ballast"] > 0.5)
+
+
+def test_the_estimate_observation_is_the_lqg_information_state():
+    env = gym.make("VBSHover-v1", obs_estimate=True, action_mode="residual", target_depth=20.0)
+    names = env.unwrapped.config.obs_names
+    assert env.observation_space.shape == (20,) and names[14:] == (
+        "estimate_heave_velocity", "estimate_pitch_rate", "estimate_pitch", "estimate_depth_error",
+        "estimate_ballast1", "estimate_ballast2")
+    obs, _ = env.reset(seed=4)
+    # At the reset the estimate is the measurement: the depth error on its fine scale (1 m), clipped.
+    assert obs[17] == -1.0
+    errors = []
+    for _ in range(600):  # the LQG (a zero residual) dives and holds 20 m
+        obs, _, term, trunc, info = env.step(np.zeros(2))
+        errors.append((obs[17], info["depth_error"]))
+    # In the hover the filtered depth error follows the true one within the sensor's noise.
+    est, true = np.array(errors[-200:]).T
+    assert np.all(np.abs(true) < 1.0) and np.abs(est - true).max() < 0.05
+    # Refused where there is no LQG, and an explicit estimator is checked.
+    with pytest.raises(vbs_gym.ParameterError, match="buoy"):
+        gym.make("VBSBuoy-v1", obs_estimate=True)
+    with pytest.raises(vbs_gym.ParameterError, match="buoy"):
+        gym.make("VBSBuoy-v1", action_mode="residual")
+    bad = env.unwrapped.params
+    bad["estimator"]["gain"][0][0] = float("inf")
+    with pytest.raises(vbs_gym.ParameterError):
+        gym.make("VBSHover-v1", params=bad)

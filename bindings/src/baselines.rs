@@ -449,7 +449,33 @@ impl BaselinePolicy {
     }
 }
 
+/// The design of an LQG (R = `r`, Q the paper's, the default Kalman filter of the sensor
+/// model, the digital gain, linearised at the parameters' design depth) as env-core's
+/// `estimator` parameter, JSON: what the residual action mode and the estimate observation run
+/// beside the step. `params_json` is resolved over `base`'s defaults; its own `estimator`,
+/// action mode and estimate flag do not enter the design.
+#[pyfunction]
+#[pyo3(signature = (params_json=None, base="auv", r=None))]
+fn lqg_estimator(params_json: Option<&str>, base: &str, r: Option<Vec<f64>>) -> VbsResult<String> {
+    let mut p = params_from(params_json, base)?;
+    p.estimator = None;
+    p.action.mode = env_core::params::ActionMode::Flow;
+    p.observation.estimate = false;
+    let r = vec_n("r", r, PAPER_R)?;
+    let d = catch(|| LqrDesign::new(&p, design_depth(&p), PAPER_Q, r, p.timing.control_period))?;
+    let kf = catch(|| KalmanDesign::default_for(&d, &p))?;
+    let e = env_core::estimator::Estimator {
+        equilibrium: d.equilibrium,
+        a_d: d.a_d,
+        b_d: d.b_d,
+        filter_gain: kf.filter_gain,
+        gain: d.gain_digital,
+    };
+    Ok(serde_json::to_string(&e).expect("an estimator serialises"))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(lqg_estimator, m)?)?;
     m.add_function(wrap_pyfunction!(care, m)?)?;
     m.add_function(wrap_pyfunction!(dare, m)?)?;
     m.add_function(wrap_pyfunction!(lqr, m)?)?;

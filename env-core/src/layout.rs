@@ -91,6 +91,14 @@ lane_fields!(
     measured_ballast2,
     // 1 once the true depth has been within reward.arrival_band of the target this episode.
     arrived,
+    // The tuned LQG's Kalman estimate after the last observation (deviations from hover: w, q,
+    // theta, z - target, m1, m2), with the parameters' `estimator` (crate::estimator).
+    estimate_heave_velocity,
+    estimate_pitch_rate,
+    estimate_pitch,
+    estimate_depth_error,
+    estimate_ballast1,
+    estimate_ballast2,
     // Episode draws.
     target_depth,
     // The episode's objective weights (reward.weights, or drawn, or given by the reset).
@@ -169,6 +177,31 @@ impl Lane {
                 switch_to: self.switch_to2,
             },
         ]
+    }
+
+    /// The Kalman estimate [w, q, theta, z - target, m1, m2] (deviations from hover).
+    #[inline(always)]
+    pub fn estimate(&self) -> [f64; 6] {
+        [
+            self.estimate_heave_velocity,
+            self.estimate_pitch_rate,
+            self.estimate_pitch,
+            self.estimate_depth_error,
+            self.estimate_ballast1,
+            self.estimate_ballast2,
+        ]
+    }
+
+    #[inline(always)]
+    pub fn set_estimate(&mut self, x: &[f64; 6]) {
+        [
+            self.estimate_heave_velocity,
+            self.estimate_pitch_rate,
+            self.estimate_pitch,
+            self.estimate_depth_error,
+            self.estimate_ballast1,
+            self.estimate_ballast2,
+        ] = *x;
     }
 
     /// The episode's objective weights.

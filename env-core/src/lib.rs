@@ -40,6 +40,7 @@ pub mod auv;
 pub mod batch;
 pub mod buoy;
 pub mod error;
+pub mod estimator;
 pub mod hull;
 pub mod layout;
 pub mod linearize;

@@ -95,15 +95,24 @@ pub fn observes_weights(p: &Params) -> bool {
     p.reward.preference == Preference::Simplex
 }
 
+/// The names of the entries the estimate observation appends (`observation.estimate`): the
+/// tuned LQG's Kalman estimate, deviations from hover, each over its scale and clipped
+/// ([`Scales::estimate`]).
+pub const ESTIMATE_NAMES: [&str; 6] = [
+    "estimate_heave_velocity",
+    "estimate_pitch_rate",
+    "estimate_pitch",
+    "estimate_depth_error",
+    "estimate_ballast1",
+    "estimate_ballast2",
+];
+
 /// The observation's length under `p`: the vehicle's layout, then the weights when
-/// preference-conditioned.
+/// preference-conditioned, then the Kalman estimate when asked for.
 pub fn obs_dim(p: &Params) -> usize {
-    layout(p.vehicle).len()
-        + if observes_weights(p) {
-            crate::objectives::COUNT
-        } else {
-            0
-        }
+    let weights = if observes_weights(p) { WEIGHT_NAMES.len() } else { 0 };
+    let estimate = if p.observation.estimate { ESTIMATE_NAMES.len() } else { 0 };
+    layout(p.vehicle).len() + weights + estimate
 }
 
 /// The names of the observation's entries under `p`, in row order.
@@ -111,6 +120,9 @@ pub fn names(p: &Params) -> Vec<&'static str> {
     let mut names: Vec<_> = layout(p.vehicle).iter().map(|e| e.name()).collect();
     if observes_weights(p) {
         names.extend(WEIGHT_NAMES);
+    }
+    if p.observation.estimate {
+        names.extend(ESTIMATE_NAMES);
     }
     names
 }
@@ -164,6 +176,8 @@ pub struct Measured {
     pub depth_error_integral: f64,
     /// The episode's objective weights over their sum (shown only when preference-conditioned).
     pub weights: [f64; crate::objectives::COUNT],
+    /// The Kalman estimate (shown only with `observation.estimate`).
+    pub estimate: [f64; 6],
 }
 
 impl Measured {
@@ -232,6 +246,10 @@ pub struct Scales {
     pub depth_error_integral: f64,
     /// Whether rows end with the objective weights.
     pub weights: bool,
+    /// The divisors of the Kalman estimate's entries when the rows end with it: the fine scales
+    /// for the heave velocity and the depth error (the estimate is for the hover), the motion
+    /// scales for pitch and pitch rate, the capacity for the ballasts.
+    pub estimate: Option<[f64; 6]>,
 }
 
 impl Scales {
@@ -250,6 +268,14 @@ impl Scales {
             heave_velocity_fine: o.heave_velocity_fine_scale,
             depth_error_integral: o.integral_limit,
             weights: observes_weights(p),
+            estimate: p.observation.estimate.then_some([
+                o.heave_velocity_fine_scale,
+                o.pitch_rate_scale,
+                o.pitch_scale,
+                o.depth_error_fine_scale,
+                p.vbs.tank_capacity,
+                p.vbs.tank_capacity,
+            ]),
         }
     }
 
@@ -309,10 +335,16 @@ impl Scales {
                 unrolled!(self, m, fine, row, BUOY, 0 1 2 3 4 5 6 7 8);
             }
         }
+        let mut base = layout(self.vehicle).len();
         if self.weights {
-            let base = layout(self.vehicle).len();
             for (x, w) in row[base..base + crate::objectives::COUNT].iter_mut().zip(m.weights) {
                 *x = w as f32;
+            }
+            base += crate::objectives::COUNT;
+        }
+        if let Some(scales) = self.estimate {
+            for ((x, v), s) in row[base..base + 6].iter_mut().zip(m.estimate).zip(scales) {
+                *x = (v / s).clamp(-1.0, 1.0) as f32;
             }
         }
     }
@@ -373,6 +405,7 @@ mod tests {
             last_command: [0.25, -1.0],
             depth_error_integral: -42.0,
             weights: [0.5, 0.25, 0.25],
+            estimate: [0.0; 6],
         }
     }
 

@@ -50,6 +50,10 @@ pub enum ActionMode {
     /// Two set-points in [-1, 1] of the capacity: heave h (both tanks) and trim t (their
     /// difference): tank 1 tracks clip(h + t), tank 2 clip(h - t). The AUV only.
     HeaveTrim,
+    /// One residual per pump, added to the tuned LQG's command (run beside the step from the
+    /// parameters' `estimator`): the pump command is clip(c_LQG + residual_scale a). A zero
+    /// action is the LQG. The AUV only.
+    Residual,
 }
 
 /// The action and, for the set-point modes, the ballast loop that turns it into pump commands.
@@ -77,6 +81,14 @@ pub struct Action {
     /// longer drives its set-points across the dead band on every step.
     #[serde(default = "default_command_weight")]
     pub command_weight: f64,
+    /// In the residual mode, the pump command the action's full range adds to the LQG's
+    /// (in [-1, 1] of the maximum flow per unit of action).
+    #[serde(default = "default_residual_scale")]
+    pub residual_scale: f64,
+}
+
+fn default_residual_scale() -> f64 {
+    1.0
 }
 
 fn default_setpoint_exponent() -> u32 {
@@ -98,6 +110,7 @@ impl Default for Action {
             ballast_gain: 1.0,
             setpoint_exponent: 1,
             command_weight: 1.0,
+            residual_scale: 1.0,
         }
     }
 }
@@ -382,6 +395,10 @@ pub struct Observation {
     /// The integral is clamped to +-this (m s) and observed divided by it.
     #[serde(default = "default_integral_limit")]
     pub integral_limit: f64,
+    /// Append the Kalman estimate of the tuned LQG (the parameters' `estimator`) to the
+    /// observation: the information state of the classical controller.
+    #[serde(default)]
+    pub estimate: bool,
 }
 
 fn default_depth_error_fine_scale() -> f64 {
@@ -429,6 +446,10 @@ pub struct Params {
     #[serde(default)]
     pub action: Action,
     pub buoy: Buoy,
+    /// The tuned LQG's design, for the residual action mode and the estimate observation
+    /// ([`crate::estimator`]; the bindings fill it in). `null`: neither.
+    #[serde(default)]
+    pub estimator: Option<crate::estimator::Estimator>,
 }
 
 impl Default for Params {
@@ -588,8 +609,10 @@ impl Params {
                 heave_velocity_fine_scale: 0.05,
                 integral_band: 3.0,
                 integral_limit: 100.0,
+                estimate: false,
             },
             action: Action::default(),
+            estimator: None,
             buoy: Buoy {
                 mass: 26.65,
                 added_mass: 11.72,
@@ -907,13 +930,36 @@ impl Params {
                 format!("must be an integer in [1, {MAX_SETPOINT_EXPONENT}]"),
             ));
         }
-        if a.mode == ActionMode::Flow && a.setpoint_exponent != 1 {
+        if matches!(a.mode, ActionMode::Flow | ActionMode::Residual) && a.setpoint_exponent != 1 {
             return Err(Error::param(
                 "action.setpoint_exponent",
                 a.setpoint_exponent,
-                "shapes set-point actions only; with action.mode \"flow\" it must be 1 \
-                 (use \"ballast\" or \"heave_trim\")",
+                "shapes set-point actions only; with action.mode \"flow\" or \"residual\" it must \
+                 be 1 (use \"ballast\" or \"heave_trim\")",
             ));
+        }
+        v.within("action.residual_scale", a.residual_scale, 1e-3, 2.0)?;
+        let needs_estimator = a.mode == ActionMode::Residual || self.observation.estimate;
+        if needs_estimator {
+            let what = if a.mode == ActionMode::Residual {
+                ("action.mode", "\"residual\"")
+            } else {
+                ("observation.estimate", "true")
+            };
+            if self.vehicle == Vehicle::Buoy {
+                return Err(Error::param(what.0, what.1, "runs the AUV's LQG; the buoy has none"));
+            }
+            match &self.estimator {
+                None => {
+                    return Err(Error::param(
+                        what.0,
+                        what.1,
+                        "needs the tuned LQG's design in `estimator` (the environments' keywords \
+                         action_mode=\"residual\" and obs_estimate=True fill it in)",
+                    ))
+                }
+                Some(e) => e.validate()?,
+            }
         }
         if a.mode == ActionMode::HeaveTrim && self.vehicle == Vehicle::Buoy {
             return Err(Error::param(

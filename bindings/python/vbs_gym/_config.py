@@ -25,7 +25,10 @@ from ._core import OptionError, ParameterError, UnknownArgumentError
 from .render import RENDER_MODES  # noqa: F401  (the env metadata's render modes)
 
 OBS_MODES = ("sensors", "state")
-ACTION_MODES = ("flow", "ballast", "heave_trim")
+ACTION_MODES = ("flow", "ballast", "heave_trim", "residual")
+#: The R scale of the tuned LQG (R = PAPER_R x 300; `lqg_tuned`, docs/baselines.md), whose
+#: Kalman filter and gain the residual action mode and the estimate observation run.
+TUNED_LQG_R_SCALE = 300.0
 #: The objectives, in the order of the vector reward and the weights (docs/model.md section 12).
 REWARD_WEIGHT_KEYS: tuple[str, ...] = tuple(_core.OBJECTIVE_NAMES)
 #: How an episode's objective weights are chosen: the fixed ``reward.weights``, or drawn per
@@ -196,6 +199,7 @@ class EnvOptions(TypedDict, total=False):
     setpoint_exponent: int | None
     reward_weights: dict[str, float] | None
     preference: str | None
+    obs_estimate: bool | None
     render_mode: str | None
     max_episode_steps: int | None
     on_non_finite: str  # "terminate" (default) or "raise"
@@ -232,6 +236,7 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
     setpoint_exponent = options.get("setpoint_exponent")
     reward_weights = options.get("reward_weights")
     preference = options.get("preference")
+    obs_estimate = options.get("obs_estimate")
     render_mode = options.get("render_mode")
     max_episode_steps = options.get("max_episode_steps")
     on_non_finite = options.get("on_non_finite")
@@ -282,9 +287,9 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
             close = difflib.get_close_matches(str(action_mode), ACTION_MODES, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise ParameterError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}{hint}")
-        if action_mode == "heave_trim" and vehicle == "buoy":
+        if action_mode in ("heave_trim", "residual") and vehicle == "buoy":
             raise ParameterError(
-                "action_mode='heave_trim' needs two tanks; the buoy has one (use 'flow' or 'ballast')"
+                f"action_mode={action_mode!r} is for the AUV (two tanks, its LQG); the buoy takes 'flow' or 'ballast'"
             )
         over.setdefault("action", {})["mode"] = action_mode
 
@@ -320,6 +325,15 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
             raise ParameterError(f"preference must be one of {PREFERENCES}, got {preference!r}")
         over.setdefault("reward", {})["preference"] = preference
 
+    if obs_estimate is not None:
+        if not isinstance(obs_estimate, bool):
+            raise ParameterError(f"obs_estimate must be True or False, got {obs_estimate!r}")
+        if obs_estimate and vehicle == "buoy":
+            raise ParameterError("obs_estimate=True appends the AUV's LQG estimate; the buoy has none")
+        over.setdefault("observation", {})["estimate"] = obs_estimate
+
+    _add_estimator(over, base)
+
     if render_mode is not None and render_mode not in RENDER_MODES:
         raise OptionError(f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}")
 
@@ -349,6 +363,20 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
         render_mode=render_mode,
         on_non_finite=on_non_finite,
     )
+
+
+def _add_estimator(over: dict, base: str) -> None:
+    """Fill in ``estimator``, the tuned LQG's design on these parameters, when the residual
+    action mode or the estimate observation needs it and the parameters do not give one (a
+    given ``estimator`` is used as it is)."""
+    action, observation = over.get("action") or {}, over.get("observation") or {}
+    if not (action.get("mode") == "residual" or observation.get("estimate")) or over.get("estimator") is not None:
+        return
+    plain = merge_params(over, {"action": {"mode": "flow", "setpoint_exponent": 1}, "observation": {"estimate": False}})
+    plain["estimator"] = None
+    check_finite_tree(plain)
+    r = [x * TUNED_LQG_R_SCALE for x in _core.PAPER_R]
+    over["estimator"] = json.loads(_core.lqg_estimator(json.dumps(plain), base, r=r))
 
 
 def default_params(vehicle: str = "auv", *, sea: bool = False) -> dict:

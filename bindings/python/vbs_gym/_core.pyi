@@ -13,6 +13,11 @@ BUOY_OBS_DIM: int
 INFO_KEYS: tuple[str, ...]
 #: The info keys holding one value per tank.
 PER_TANK_KEYS: tuple[str, ...]
+#: The info keys holding one value per objective.
+PER_OBJECTIVE_KEYS: tuple[str, ...]
+#: The objectives, in the order of the vector reward and the weights, and their SI units.
+OBJECTIVE_NAMES: tuple[str, ...]
+OBJECTIVE_UNITS: tuple[str, ...]
 #: The observation's entries, in order, for the AUV and for the buoy.
 AUV_OBS_NAMES: tuple[str, ...]
 BUOY_OBS_NAMES: tuple[str, ...]
@@ -73,6 +78,7 @@ class BatchEnv:
         mask: _Mask | None = None,
         seeds: Sequence[int | None] | None = None,
         target_depths: Sequence[float | None] | None = None,
+        weights: Sequence[Sequence[float] | None] | None = None,
     ) -> tuple[npt.NDArray[np.float32], _Info]: ...
     def step(self, actions: _Actions, active: _Mask | None = None) -> _StepResult: ...
     def step_autoreset(
@@ -99,12 +105,14 @@ class BatchEnv:
     def __deepcopy__(self, memo: Any) -> BatchEnv: ...
 
 def default_params(base: str = "auv") -> str: ...
-def step_cost_bounds(params_json: str | None = None, base: str = "auv") -> list[float]:
-    """The largest per-step value of each reward cost term, [depth, energy, pitch]."""
+def objective_params(params_json: str | None = None, base: str = "auv") -> dict[str, Any]:
+    """The objectives: ``scales``, ``bounds`` (largest per-step cost on a surviving step) and
+    ``termination_costs``, each a list in ``OBJECTIVE_NAMES`` order in SI units, and
+    ``weights``, ``arrival_band`` (m), ``observed_weights`` (preference-conditioned)."""
     ...
 
-def termination_cost(params_json: str | None = None, base: str = "auv") -> float:
-    """The cost charged on the step that terminates an episode."""
+def observation_names(params_json: str | None = None, base: str = "auv") -> list[str]:
+    """The observation's entry names in row order (the weights last when preference-conditioned)."""
     ...
 
 def observation_scales(params_json: str | None = None, base: str = "auv") -> dict[str, float]:

@@ -173,7 +173,14 @@ pub(crate) fn start_episode(p: &Params, scales: &Scales, rng: &mut Stream, goal:
     };
     let readings = sensors::read(rng, &p.sensors, draws.noise_scale, &draws.biases, &truth);
     note_readings(p, &mut lane, &readings, false);
-    write_obs(p, scales, &lane, &readings, row);
+    let mut m = measured(p, &lane, &readings);
+    if let Some(e) = crate::estimator::in_use(p) {
+        // The LQG's first step of an episode: the prior is the measurement itself.
+        let post = e.correct(None, &e.measurement(scales, &m));
+        lane.set_estimate(&post);
+        m.estimate = post;
+    }
+    scales.scale_into(&m, row);
     lane
 }
 
@@ -202,14 +209,8 @@ pub(crate) fn observed(p: &Params, lane: &Lane, readings: &Readings) -> Readings
     }
 }
 
-/// The observation row from the readings (sensor mode) or from the lane's true state (state
-/// mode), with the lane's last action and depth-error integral.
-#[inline]
-pub(crate) fn write_obs(p: &Params, scales: &Scales, lane: &Lane, readings: &Readings, row: &mut [f32]) {
-    scales.scale_into(&measured(p, lane, readings), row);
-}
-
-/// What [`write_obs`] scales into the row.
+/// What the observation row shows: the readings (sensor mode) or the lane's true state (state
+/// mode), with the lane's last action, depth-error integral, weights and Kalman estimate.
 #[inline(always)]
 pub(crate) fn measured(p: &Params, lane: &Lane, readings: &Readings) -> Measured {
     let readings = observed(p, lane, readings);
@@ -219,6 +220,7 @@ pub(crate) fn measured(p: &Params, lane: &Lane, readings: &Readings) -> Measured
         last_command: [lane.last_command1, lane.last_command2],
         depth_error_integral: lane.depth_error_integral,
         weights: objectives::observed_weights(&lane.weights()),
+        estimate: lane.estimate(),
     }
 }
 

@@ -31,6 +31,8 @@ pub(crate) struct Kernel<'p, D: Dynamics> {
     pub termination_costs: [f64; objectives::COUNT],
     /// The objectives' scales (SI units).
     pub objective_scales: [f64; objectives::COUNT],
+    /// The tuned LQG's filter, when the action mode or the observation uses it.
+    pub estimator: Option<&'p crate::estimator::Estimator>,
 }
 
 impl<'p, D: Dynamics> Kernel<'p, D> {
@@ -48,6 +50,7 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
             cost_bounds: params.objective_bounds(),
             termination_costs: params.termination_costs(),
             objective_scales: params.objective_scales(),
+            estimator: crate::estimator::in_use(params),
         }
     }
 
@@ -75,6 +78,18 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
         let shape = |x: f64| shape_setpoint(x, a.setpoint_exponent);
         let setpoints = match a.mode {
             ActionMode::Flow => return (action, action),
+            ActionMode::Residual => {
+                // Validated: the residual mode has an estimator.
+                let Some(e) = &self.params.estimator else {
+                    return ([0.0; 2], action);
+                };
+                let lqg = e.command(&lane.estimate(), self.pump.max_flow);
+                let mut cmd = [0.0; 2];
+                for t in 0..tanks {
+                    cmd[t] = (lqg[t] + a.residual_scale * action[t]).clamp(-1.0, 1.0);
+                }
+                return (cmd, action);
+            }
             ActionMode::Ballast => [shape(action[0]) * cap, shape(action[1]) * cap],
             ActionMode::HeaveTrim => {
                 let (heave, trim) = (shape(action[0]), shape(action[1]));
@@ -171,6 +186,8 @@ struct Advanced {
     start_pumps: [PumpState; 2],
     /// The agent's action, clipped to [-1, 1].
     action: [f64; 2],
+    /// The pump commands of the step (in [-1, 1] of the maximum flow).
+    command: [f64; 2],
 }
 
 /// One control step of the lanes of block `b` where `run` is set. The physics of all lanes
@@ -304,6 +321,7 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
             start_state: std::array::from_fn(|j| start_state[j][l]),
             start_pumps: [start_pumps[0][l], start_pumps[1][l]],
             action: action[l],
+            command: [cmd[0][l], cmd[1][l]],
         };
         // Loaded again rather than kept from the start of the step, which keeps a block of
         // lanes (13 KB) off the stack; the first load reads only the fields the physics needs.
@@ -387,6 +405,7 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l:
         start_state,
         start_pumps,
         action,
+        command: cmd,
     };
     let m = finish_and_write(k, &mut ln, &normals, advanced, &mut chunk.out, i);
     let dim = k.dims.obs_dim;
@@ -406,12 +425,22 @@ fn finish_and_write<D: Dynamics>(
     out: &mut StepBuffers<'_>,
     i: usize,
 ) -> Measured {
+    let command = advanced.command;
     let row = finish_lane(k, ln, normals, advanced);
     out.reward[i] = row.reward;
     out.terminated[i] = row.terminated;
     out.truncated[i] = row.truncated;
     write_info(out, i, k.dims.tanks, ln, &row.account);
-    measured(k.params, ln, &row.readings)
+    let mut m = measured(k.params, ln, &row.readings);
+    if let Some(e) = k.estimator {
+        // The LQG's step: predict over the step's commands, then correct by what the new
+        // observation row shows.
+        let prior = e.predict(&ln.estimate(), &command, k.pump.max_flow);
+        let post = e.correct(prior, &e.measurement(&k.scales, &m));
+        ln.set_estimate(&post);
+        m.estimate = post;
+    }
+    m
 }
 
 /// Results of one lane's step besides its new state.

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _config
 from .._core import OptionError
 
 __all__ = ["BASELINES", "NAMED", "TUNED", "BatchPolicy", "policy_factory", "baseline_kwargs", "policy_kwargs_over"]
@@ -41,7 +42,7 @@ BASELINES = ("lqr", "lqg", "pid")
 #: PAPER_R x ``r_scale``, Q as eq. 38. Not recomputed per scenario.
 TUNED = {
     "lqr_tuned": ("lqr", {"r_scale": 1000.0}),
-    "lqg_tuned": ("lqg", {"r_scale": 300.0}),
+    "lqg_tuned": ("lqg", {"r_scale": _config.TUNED_LQG_R_SCALE}),
 }
 
 #: Every policy name the evaluation knows besides files and module functions.
