@@ -227,3 +227,52 @@ def test_the_estimate_observation_is_the_lqg_information_state():
     bad["estimator"]["gain"][0][0] = float("inf")
     with pytest.raises(vbs_gym.ParameterError):
         gym.make("VBSHover-v1", params=bad)
+
+
+@pytest.mark.parametrize("mode", ["next_step", "same_step", "disabled"])
+def test_the_observation_history_stacks_the_last_rows_in_every_autoreset_mode(mode):
+    k = 3
+    single = gym.make("VBSHover-v1", obs_history=k, params={"episode": {"max_time": 5.0}})
+    plain = gym.make("VBSHover-v1", params={"episode": {"max_time": 5.0}})
+    assert single.observation_space.shape == (14 * k,)
+    assert single.unwrapped.config.obs_names[:2] == ("depth_error@-2", "depth@-2")
+    o, _ = single.reset(seed=1)
+    p, _ = plain.reset(seed=1)
+    rows = [p] * k  # an episode's first row pads the history
+    np.testing.assert_array_equal(o, np.concatenate(rows))
+    for _ in range(4):
+        o, *_ = single.step(np.array([0.5, -0.2]))
+        p, *_ = plain.step(np.array([0.5, -0.2]))
+        rows = rows[1:] + [p]
+        np.testing.assert_array_equal(o, np.concatenate(rows))
+    # The vector env gives each environment the single env's stacked rows, across autoresets.
+    n = 3
+    vec = gym.make_vec("VBSHover-v1", num_envs=n, obs_history=k, autoreset_mode=mode,
+                       params={"episode": {"max_time": 5.0}})
+    singles = [gym.make("VBSHover-v1", obs_history=k, params={"episode": {"max_time": 5.0}}) for _ in range(n)]
+    ov, _ = vec.reset(seed=7)
+    os_ = [e.reset(seed=7 + i)[0] for i, e in enumerate(singles)]
+    np.testing.assert_array_equal(ov, np.stack(os_))
+    final = [None] * n
+    for step in range(5):  # the episodes end at step 5
+        a = np.full((n, 2), 0.3)
+        ov, _, term, trunc, info = vec.step(a)
+        for i, e in enumerate(singles):
+            os_[i], _, t, u, _ = e.step(a[i])
+            if (t or u) and mode == "same_step":
+                final[i], (os_[i], _) = os_[i], e.reset()
+        np.testing.assert_array_equal(ov, np.stack(os_), err_msg=f"step {step}")
+    if mode == "same_step":
+        # The final observation is the ended episode's stacked rows; the returned one a new history.
+        for i in range(n):
+            np.testing.assert_array_equal(info["final_obs"][i], final[i])
+    if mode == "next_step":
+        ov, *_ = vec.step(np.zeros((n, 2)))
+        np.testing.assert_array_equal(ov, np.stack([e.reset()[0] for e in singles]))
+    if mode == "disabled":
+        ov, _ = vec.reset(options={"reset_mask": np.array([True, False, False])})
+        first, _ = singles[0].reset()
+        np.testing.assert_array_equal(ov[0], first)
+        np.testing.assert_array_equal(ov[1], os_[1])
+    with pytest.raises(vbs_gym.OptionError):
+        gym.make("VBSHover-v1", obs_history=0)

@@ -23,6 +23,29 @@ RENDER_FPS = 30
 UINT63 = 2**63 - 1
 
 
+class History:
+    """The last ``k`` observation rows of each of ``n`` environments, oldest first, flattened
+    per row (``obs_history``); a restarted environment's history is its first row, k times
+    (Gymnasium's FrameStackObservation pads the same way)."""
+
+    def __init__(self, n: int, dim: int, k: int):
+        self.rows = np.zeros((n, k, dim), dtype=np.float32)
+
+    def restart(self, obs: np.ndarray, mask: np.ndarray) -> np.ndarray:
+        self.rows[mask] = obs[mask][:, None, :]
+        return self.view()
+
+    def push(self, obs: np.ndarray, restarted: np.ndarray | None = None) -> np.ndarray:
+        self.rows[:, :-1] = self.rows[:, 1:]
+        self.rows[:, -1] = obs
+        if restarted is not None and restarted.any():
+            self.rows[restarted] = obs[restarted][:, None, :]
+        return self.view()
+
+    def view(self) -> np.ndarray:
+        return self.rows.reshape(self.rows.shape[0], -1)
+
+
 def spaces_for(config: EnvConfig) -> tuple[spaces.Box, spaces.Box]:
     """(observation space, action space) of one environment."""
     dim = len(config.obs_names)

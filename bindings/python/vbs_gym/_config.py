@@ -149,6 +149,7 @@ class EnvConfig:
     params: dict  # the whole, validated parameter tree
     render_mode: str | None
     on_non_finite: str = "terminate"  # or "raise" (NonFinitePhysicsError after the step)
+    obs_history: int = 1  # observations stacked per row, oldest first (1: the latest only)
 
     @property
     def params_json(self) -> str:
@@ -168,10 +169,20 @@ class EnvConfig:
         return 2 if self.vehicle == "auv" else 1
 
     @property
-    def obs_names(self) -> tuple[str, ...]:
-        """The observation's entries, in row order (the objective weights last when
-        preference-conditioned)."""
+    def core_obs_names(self) -> tuple[str, ...]:
+        """The core's observation entries, in row order (the objective weights, then the Kalman
+        estimate, appended when asked for)."""
         return tuple(_core.observation_names(self.params_json, self.base))
+
+    @property
+    def obs_names(self) -> tuple[str, ...]:
+        """The observation's entries, in row order: the core's, once per stacked step with
+        ``obs_history`` above 1 (``name@-k`` for k steps back, oldest first)."""
+        names = self.core_obs_names
+        k = self.obs_history
+        if k == 1:
+            return names
+        return tuple(f"{n}@-{j}" if j else n for j in range(k - 1, -1, -1) for n in names)
 
     @property
     def preference_conditioned(self) -> bool:
@@ -200,6 +211,7 @@ class EnvOptions(TypedDict, total=False):
     reward_weights: dict[str, float] | None
     preference: str | None
     obs_estimate: bool | None
+    obs_history: int | None
     render_mode: str | None
     max_episode_steps: int | None
     on_non_finite: str  # "terminate" (default) or "raise"
@@ -237,6 +249,7 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
     reward_weights = options.get("reward_weights")
     preference = options.get("preference")
     obs_estimate = options.get("obs_estimate")
+    obs_history = options.get("obs_history")
     render_mode = options.get("render_mode")
     max_episode_steps = options.get("max_episode_steps")
     on_non_finite = options.get("on_non_finite")
@@ -334,6 +347,11 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
 
     _add_estimator(over, base)
 
+    if obs_history is None:
+        obs_history = 1
+    if isinstance(obs_history, bool) or not isinstance(obs_history, numbers.Integral) or not 1 <= obs_history <= 16:
+        raise OptionError(f"obs_history must be an int in [1, 16] (observations stacked, oldest first), got {obs_history!r}")
+
     if render_mode is not None and render_mode not in RENDER_MODES:
         raise OptionError(f"render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}")
 
@@ -362,6 +380,7 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
         params=full,
         render_mode=render_mode,
         on_non_finite=on_non_finite,
+        obs_history=int(obs_history),
     )
 
 

@@ -44,6 +44,12 @@ _COMMON_ARGS = """\
       ``"simplex"`` (preference-conditioned: each episode draws its weights uniformly on the
       simplex, times 3, or takes ``reset(options={"weights": [w1, w2, w3]})``, and the
       observation ends with the weights over their sum, three entries in [0, 1]).
+    * ``obs_estimate``: ``True`` appends the tuned LQG's Kalman estimate (six entries: heave
+      velocity, pitch rate, pitch, depth error, both ballasts, as deviations from hover, each
+      over its scale and clipped) to the observation: the information state of the classical
+      controller, computed in the core beside the step. The AUV only. Default ``False``.
+    * ``obs_history``: the observation is the last k rows stacked, oldest first (an int in
+      [1, 16]; 1, the latest only, by default); an episode's first row pads the history.
     * ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"``.
     * ``max_episode_steps``: caps the episode length in steps (the core truncates at
       ``min(episode.max_time / timing.control_period, max_episode_steps)``). The ids are
@@ -186,6 +192,8 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
         self._has_reset = False
         self._last_info: dict[str, np.ndarray] | None = None
         self._renderer = None
+        k = self.config.obs_history
+        self._history = _common.History(1, len(self.config.core_obs_names), k) if k > 1 else None
 
     # -- Gymnasium API -------------------------------------------------------------------------
 
@@ -211,9 +219,11 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
         obs, info = self._core.reset(None, [core_seed], target_depths=targets, weights=weights)
         self._has_reset = True
         self._last_info = info
+        if self._history is not None:
+            obs = self._history.restart(obs, np.ones(1, dtype=bool))
         if self.render_mode == "human":
             self.render()
-        return obs[0], _common.info_row(info, 0)
+        return obs[0].copy(), _common.info_row(info, 0)
 
     def step(self, action):
         if not self._has_reset:
@@ -232,6 +242,8 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         obs, reward, terminated, truncated, info = self._core.step(action)
         self._last_info = info
+        if self._history is not None:
+            obs = self._history.push(obs)
         out_info = _common.info_row(info, 0)
         non_finite = bool(self._core.faults()[0])
         if non_finite:
@@ -245,7 +257,7 @@ class _VBSEnv(gym.Env[np.ndarray, np.ndarray]):
                 "last finite state (reset the environment). The parameters are the usual cause, e.g. a "
                 "timing.physics_step too large for them."
             )
-        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), out_info
+        return obs[0].copy(), float(reward[0]), bool(terminated[0]), bool(truncated[0]), out_info
 
     def render(self):
         if self.render_mode is None:
@@ -331,8 +343,12 @@ class VBSHoverEnv(_VBSEnv):
       set-point on the measured ballast, at up to the maximum flow, and leaves it off within a
       0.03 kg dead band (``action.ballast_deadband``) so that it does not chase sensor noise.
     * ``"heave_trim"``: a heave set-point h and a trim set-point t; tank 1 tracks clip(h + t),
-      tank 2 clip(h - t), through the same loop. The recommended training configurations use
+      tank 2 clip(h - t), through the same loop. The recommended plain-MLP configurations use
       this mode.
+    * ``"residual"``: one residual per pump, added to the command of the tuned LQG (its Kalman
+      filter and gain run in the core beside the step, on the same observation): the pump
+      command is clip(c_LQG + a x ``action.residual_scale``), so a zero action is the LQG and a
+      policy learns where to depart from it.
 
     ``params={"action": {"command_weight": w}}`` (w in [0.001, 1], default 1) smooths the
     command in effect in any mode, c = c + w (a - c) from 0 at a reset; entries 11-12 of the

@@ -150,6 +150,8 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         self._renderer = None
         self.copy = bool(copy)
         self._buffers: dict[str, Any] | None = None
+        k = self.config.obs_history
+        self._history = _common.History(self.num_envs, len(self.config.core_obs_names), k) if k > 1 else None
 
     # -- helpers -------------------------------------------------------------------------------
 
@@ -205,8 +207,9 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
 
     def _core_buffers(self):
         """With copy=False, once a reset has made them, the persistent buffers as the core's
-        step takes them (it overwrites them in place); otherwise None (fresh arrays)."""
-        if self.copy or self._buffers is None:
+        step takes them (it overwrites them in place); otherwise None (fresh arrays). With an
+        observation history the core's rows are not the returned ones: fresh arrays too."""
+        if self.copy or self._buffers is None or self._history is not None:
             return None
         b = self._buffers
         return (b["obs"], b["reward"], b["terminated"], b["truncated"], b["info"])
@@ -277,6 +280,8 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             if selected[i] and chosen[i] is None and not self._seeded[i]:
                 chosen[i] = _common.draw_seed(self.np_random)
         obs, info = self._reset_rows(selected, chosen, targets, weights)
+        if self._history is not None:
+            obs = self._history.restart(obs, selected).copy()
         self._seeded[selected] = True
         self._has_reset = True
         if self.render_mode == "human":
@@ -344,9 +349,12 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             # and ignore their action (as in SyncVectorEnv), the others step; their faults
             # come back with it (a reset clears an environment's flag).
             # With copy=False the core writes straight into the persistent buffers.
+            restarted = self._autoreset
             obs, reward, terminated, truncated, info, faults = self._core.step_autoreset(
                 actions, self._autoreset, self._core_buffers()
             )
+            if self._history is not None:
+                obs = self._history.push(obs, restarted).copy()
             self._keep_info(info)
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)
@@ -355,6 +363,8 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             faults = self._core.faults()
             done = terminated | truncated
             out_info = self._masks(all_true, info)
+            if self._history is not None:
+                core_obs, obs = obs, self._history.push(obs).copy()
             if done.any():
                 final_obs = np.full(n, None, dtype=object)
                 final_info: dict[str, Any] = {}
@@ -366,7 +376,11 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                     final_info[k] = v
                     final_info[f"_{k}"] = done.copy()
                 r_obs, r_info = self._core.reset(done, None)
-                obs[done] = r_obs[done]
+                if self._history is not None:
+                    core_obs[done] = r_obs[done]
+                    obs = self._history.restart(core_obs, done).copy()
+                else:
+                    obs[done] = r_obs[done]
                 for k in _common.INFO_KEYS:
                     out_info[k] = info[k].copy()
                     out_info[k][done] = r_info[k][done]
@@ -388,6 +402,8 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
                 )
             obs, reward, terminated, truncated, info = self._core.step(actions)
             faults = self._core.faults()
+            if self._history is not None:
+                obs = self._history.push(obs).copy()
             self._keep_info(info)
             self._autoreset = terminated | truncated
             out_info = self._masks(all_true, info)

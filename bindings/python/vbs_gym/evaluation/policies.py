@@ -56,7 +56,7 @@ _MPC_SWEEP = re.compile(rf"^mpc_e{_NUMBER}$")
 #: The environment keywords a trained policy depends on (what its action means): a policy file
 #: names them (an SB3 zip's ``vbs_env_kwargs``, a torch module's attribute) so that the
 #: evaluation builds the environments it was trained on.
-POLICY_ENV_KEYS = ("action_mode", "setpoint_exponent", "preference", "params")
+POLICY_ENV_KEYS = ("action_mode", "setpoint_exponent", "preference", "obs_estimate", "obs_history", "params")
 
 #: The parameter sections a trained policy depends on, carried under ``params``: what its
 #: observation entries (their scales) and its action (the ballast loop's gain and dead band, the
