@@ -276,3 +276,20 @@ def test_the_observation_history_stacks_the_last_rows_in_every_autoreset_mode(mo
         np.testing.assert_array_equal(ov[1], os_[1])
     with pytest.raises(vbs_gym.OptionError):
         gym.make("VBSHover-v1", obs_history=0)
+
+
+def test_depth_energy_preferences_draw_on_their_line():
+    env = gym.make("VBSHover-v1", preference="depth_energy")
+    a = []
+    for seed in range(200):
+        obs, info = env.reset(seed=seed)
+        w = info["reward_weights"]
+        assert w[0] == w[1] and w.sum() == pytest.approx(3.0)
+        np.testing.assert_array_equal(obs[14:], (w / w.sum()).astype(np.float32))
+        a.append(w[0] / 1.5)
+    # a uniform in [0, 1]: the default weights (a = 2/3) inside, a quarter of the draws below 1/4.
+    assert min(a) < 0.05 and max(a) > 0.95 and abs(np.mean(np.array(a) < 0.25) - 0.25) < 0.08
+    from vbs_gym.evaluation.front import weight_grid
+
+    grid = weight_grid(3, "depth_energy")
+    assert len(grid) == 7 and (1.0, 1.0, 1.0) in [tuple(round(x, 12) for x in w) for w in grid]

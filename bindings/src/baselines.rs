@@ -464,14 +464,7 @@ fn lqg_estimator(params_json: Option<&str>, base: &str, r: Option<Vec<f64>>) -> 
     let r = vec_n("r", r, PAPER_R)?;
     let d = catch(|| LqrDesign::new(&p, design_depth(&p), PAPER_Q, r, p.timing.control_period))?;
     let kf = catch(|| KalmanDesign::default_for(&d, &p))?;
-    let e = env_core::estimator::Estimator {
-        equilibrium: d.equilibrium,
-        a_d: d.a_d,
-        b_d: d.b_d,
-        filter_gain: kf.filter_gain,
-        gain: d.gain_digital,
-    };
-    Ok(serde_json::to_string(&e).expect("an estimator serialises"))
+    Ok(serde_json::to_string(&vbs_baselines::design::estimator(&d, &kf)).expect("an estimator serialises"))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

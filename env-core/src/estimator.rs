@@ -94,7 +94,11 @@ impl Estimator {
         for (k, e) in MEASURED.into_iter().enumerate() {
             let s = scales.of(e);
             let seen = ((m.value(e) / s).clamp(-1.0, 1.0) as f32) as f64 * s;
-            y[k] = if e == Entry::DepthError { seen } else { seen - self.equilibrium[k] };
+            y[k] = if e == Entry::DepthError {
+                seen
+            } else {
+                seen - self.equilibrium[k]
+            };
         }
         y
     }

@@ -97,6 +97,13 @@ pub fn draw_simplex(rng: &mut Stream) -> [f64; COUNT] {
     [lo * n, (hi - lo) * n, (1.0 - hi) * n]
 }
 
+/// Weights on the line where the arrival time and the hover error weigh alike, against the
+/// energy: (3a/2, 3a/2, 3 - 3a) with a uniform in [0, 1] (a = 2/3 gives the default weights).
+pub fn draw_depth_energy(rng: &mut Stream) -> [f64; COUNT] {
+    let a = rng::uniform(rng);
+    [1.5 * a, 1.5 * a, 3.0 - 3.0 * a]
+}
+
 /// The weights as the observation shows them: each over their sum (on the simplex, in [0, 1]).
 #[inline(always)]
 pub fn observed_weights(w: &[f64; COUNT]) -> [f64; COUNT] {

@@ -92,7 +92,7 @@ pub const WEIGHT_NAMES: [&str; crate::objectives::COUNT] =
 
 /// Whether the observation ends with the objective weights.
 pub fn observes_weights(p: &Params) -> bool {
-    p.reward.preference == Preference::Simplex
+    p.reward.preference != Preference::Fixed
 }
 
 /// The names of the entries the estimate observation appends (`observation.estimate`): the
@@ -111,7 +111,11 @@ pub const ESTIMATE_NAMES: [&str; 6] = [
 /// preference-conditioned, then the Kalman estimate when asked for.
 pub fn obs_dim(p: &Params) -> usize {
     let weights = if observes_weights(p) { WEIGHT_NAMES.len() } else { 0 };
-    let estimate = if p.observation.estimate { ESTIMATE_NAMES.len() } else { 0 };
+    let estimate = if p.observation.estimate {
+        ESTIMATE_NAMES.len()
+    } else {
+        0
+    };
     layout(p.vehicle).len() + weights + estimate
 }
 

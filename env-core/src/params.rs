@@ -347,9 +347,9 @@ pub struct Reward {
     /// Weights of the objectives in the scalar reward, in [`crate::objectives::NAMES`] order
     /// (with `preference = "simplex"`, the per-episode draw replaces them).
     pub weights: [f64; crate::objectives::COUNT],
-    /// `"fixed"`: every episode uses `weights`; `"simplex"`: each episode draws its weights
-    /// uniformly on the simplex (times the number of objectives, so that its centre is the
-    /// default weights) or takes them from the reset, and the observation shows them.
+    /// `"fixed"`: every episode uses `weights`; `"simplex"` and `"depth_energy"`: each episode
+    /// draws its weights ([`Preference`]) or takes them from the reset, and the observation
+    /// shows them.
     #[serde(default)]
     pub preference: Preference,
     /// Cost of the step that terminates the episode (seabed, crush depth, pitch limit, a
@@ -370,6 +370,12 @@ pub enum Preference {
     /// Drawn per episode uniformly on the simplex (times the number of objectives), or given
     /// by the reset; observed (preference-conditioned policies).
     Simplex,
+    /// Drawn per episode on the line where the arrival time and the hover error weigh alike,
+    /// traded against the energy: (3a/2, 3a/2, 3 - 3a), a uniform in [0, 1] (a = 2/3 is the
+    /// default weights); or given by the reset; observed. Weighing the two depth objectives
+    /// alike keeps the step cost continuous at the band's edge, so that arriving pays at every
+    /// draw (with a smaller arrival-time weight, staying out of the band can be cheaper).
+    DepthEnergy,
 }
 
 /// Observation scaling: each quantity is divided by its scale and clipped to [-1, 1].

@@ -413,8 +413,8 @@ fn preference_conditioned_episodes_draw_observe_and_take_their_weights() {
         let w = &out.reward_weights[i * 3..i * 3 + 3];
         assert!((w.iter().sum::<f64>() - 3.0).abs() < 1e-12 && w.iter().all(|x| *x >= 0.0));
         // The observation ends with the weights over their sum.
-        for j in 0..3 {
-            assert_eq!(out.obs[i * dim + 14 + j], (w[j] / 3.0) as f32);
+        for (x, wj) in out.obs[i * dim + 14..i * dim + 17].iter().zip(w) {
+            assert_eq!(*x, (wj / 3.0) as f32);
         }
         let v = &out.vector_reward[i * 3..i * 3 + 3];
         assert_eq!(out.reward[i], (w[0] * v[0] + w[1] * v[1]) + w[2] * v[2]);

@@ -33,7 +33,7 @@ TUNED_LQG_R_SCALE = 300.0
 REWARD_WEIGHT_KEYS: tuple[str, ...] = tuple(_core.OBJECTIVE_NAMES)
 #: How an episode's objective weights are chosen: the fixed ``reward.weights``, or drawn per
 #: episode on the simplex (and observed): preference-conditioned.
-PREFERENCES = ("fixed", "simplex")
+PREFERENCES = ("fixed", "simplex", "depth_energy")
 #: The v0 reward's weight keys, refused with a pointer to the v1 objectives.
 _V0_WEIGHT_KEYS = ("depth", "pitch")
 ON_NON_FINITE = ("terminate", "raise")
@@ -186,7 +186,7 @@ class EnvConfig:
 
     @property
     def preference_conditioned(self) -> bool:
-        return self.params["reward"]["preference"] == "simplex"
+        return self.params["reward"]["preference"] != "fixed"
 
     @property
     def objectives(self) -> dict[str, Any]:

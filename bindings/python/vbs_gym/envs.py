@@ -40,10 +40,12 @@ _COMMON_ARGS = """\
       where the vehicle hovers, and what the recommended configs use). ``"flow"`` takes none.
     * ``reward_weights``: a dict with any of the keys ``arrival_time``, ``hover_error``,
       ``energy``: the objectives' weights in the scalar reward (default 1 each; see "Rewards").
-    * ``preference``: ``"fixed"`` (default: every episode uses ``reward_weights``) or
-      ``"simplex"`` (preference-conditioned: each episode draws its weights uniformly on the
-      simplex, times 3, or takes ``reset(options={"weights": [w1, w2, w3]})``, and the
-      observation ends with the weights over their sum, three entries in [0, 1]).
+    * ``preference``: ``"fixed"`` (default: every episode uses ``reward_weights``),
+      ``"simplex"`` or ``"depth_energy"`` (preference-conditioned: each episode draws its
+      weights, uniformly on the simplex times 3, or on the line (3a/2, 3a/2, 3 - 3a) with a
+      uniform in [0, 1] where the two depth objectives weigh alike against the energy; or
+      takes ``reset(options={"weights": [w1, w2, w3]})``; the observation ends with the
+      weights over their sum, three entries in [0, 1]).
     * ``obs_estimate``: ``True`` appends the tuned LQG's Kalman estimate (six entries: heave
       velocity, pitch rate, pitch, depth error, both ballasts, as deviations from hover, each
       over its scale and clipped) to the observation: the information state of the classical
@@ -152,7 +154,7 @@ def check_weights(where: str, value: Any, config: _config.EnvConfig) -> list[flo
     if not config.preference_conditioned:
         raise OptionError(
             f"{where}: options['weights'] needs a preference-conditioned environment "
-            "(preference='simplex', which shows the weights in the observation); with fixed weights "
+            "(preference='simplex' or 'depth_energy', which show the weights in the observation); with fixed weights "
             "set reward_weights=... when you make it"
         )
     try:

@@ -149,6 +149,7 @@ pub(crate) fn fresh_lane(p: &Params, rng: &mut Stream) -> Lane {
     let weights = match p.reward.preference {
         Preference::Fixed => p.reward.weights,
         Preference::Simplex => objectives::draw_simplex(rng),
+        Preference::DepthEnergy => objectives::draw_depth_energy(rng),
     };
     lane.set_weights(&weights);
     lane

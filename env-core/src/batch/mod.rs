@@ -378,11 +378,12 @@ impl BatchEnv {
             }
             for (i, w) in weights.iter().enumerate() {
                 if let Some(w) = w {
-                    if self.params.reward.preference != Preference::Simplex {
+                    if self.params.reward.preference == Preference::Fixed {
                         return Err(Error::InvalidOption {
                             name: "weights".into(),
-                            message: "objective weights per episode need reward.preference = \"simplex\" \
-                                      (the observation shows them then); with \"fixed\" set reward.weights"
+                            message: "objective weights per episode need reward.preference \"simplex\" or \
+                                      \"depth_energy\" (the observation shows them then); with \"fixed\" set \
+                                      reward.weights"
                                 .into(),
                         });
                     }

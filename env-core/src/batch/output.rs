@@ -220,11 +220,9 @@ pub(crate) fn write_info(out: &mut StepBuffers<'_>, i: usize, tanks: usize, ln: 
     }
     out.step_energy[i] = account.energy;
     out.depth_error[i] = ln.depth - ln.target_depth;
-    let weights = ln.weights();
-    for j in 0..crate::objectives::COUNT {
-        out.vector_reward[i * crate::objectives::COUNT + j] = account.vector_reward[j];
-        out.reward_weights[i * crate::objectives::COUNT + j] = weights[j];
-    }
+    let n = crate::objectives::COUNT;
+    out.vector_reward[i * n..(i + 1) * n].copy_from_slice(&account.vector_reward);
+    out.reward_weights[i * n..(i + 1) * n].copy_from_slice(&ln.weights());
     out.reward_termination[i] = account.termination;
     out.arrived[i] = ln.arrived;
     out.payload_released[i] = EpisodeDraws::released_mass(ln.payload_mass, ln.payload_time, ln.time);

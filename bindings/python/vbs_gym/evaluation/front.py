@@ -20,8 +20,9 @@ sweep (the same seeds for every point, :func:`vbs_gym.evaluate`):
 A point *dominates* another when each of its objectives is lower or equal and one is strictly
 lower; a family's front is its undominated points. A policy is *dominated by* every sweep point
 that dominates it or equals it. ``preference_policies`` are preference-conditioned policies
-(trained with ``preference="simplex"``), each evaluated at a grid of weights (the simplex
-lattice of :func:`weight_grid`): their points form a family of their own.
+(trained with ``preference="simplex"`` or ``"depth_energy"``), each evaluated at a grid of
+weights from the distribution it was trained on (:func:`weight_grid`): their points form a
+family of their own.
 
 **Hypervolume** (moocore): of each family's points, of the union of the classical families and of
 each policy, in the objective space normalised by the reference point, so that 1 is the whole
@@ -93,12 +94,19 @@ def sweep_specs(
     return out
 
 
-def weight_grid(divisions: int = 3) -> list[tuple[float, float, float]]:
-    """The simplex lattice of objective weights with ``divisions`` steps per axis, times 3 (the
-    environments' convention: the centre is the default weights, all 1): 10 points for 3."""
+def weight_grid(divisions: int = 3, preference: str = "simplex") -> list[tuple[float, float, float]]:
+    """The objective weights a preference-conditioned policy is evaluated at, from the
+    distribution it was trained on (times 3, the environments' convention, so that the default
+    weights, all 1, are the centre): for ``"simplex"`` the simplex lattice with ``divisions``
+    steps per axis (10 points for 3); for ``"depth_energy"`` the line (3a/2, 3a/2, 3 - 3a) at
+    a = j / (2 divisions), j = 0 .. 2 divisions (7 points for 3, a = 2/3 among them)."""
     if isinstance(divisions, bool) or not isinstance(divisions, int) or divisions < 1:
         raise OptionError(f"the weight grid needs a positive number of divisions, got {divisions!r}")
     k = divisions
+    if preference == "depth_energy":
+        return [(1.5 * j / (2 * k), 1.5 * j / (2 * k), 3.0 - 3.0 * j / (2 * k)) for j in range(2 * k + 1)]
+    if preference != "simplex":
+        raise OptionError(f"no weight grid for preference {preference!r}: 'simplex' or 'depth_energy'")
     return [(3.0 * a / k, 3.0 * b / k, 3.0 * (k - a - b) / k) for a in range(k + 1) for b in range(k + 1 - a)]
 
 
@@ -283,6 +291,7 @@ def front(
     docstring. Every point and policy runs the same ``episodes`` seeds."""
     from .. import _config
     from . import SCENARIOS, evaluate, scenario_kwargs
+    from .policies import policy_factory
 
     if isinstance(scenarios, str):
         scenarios = [scenarios]
@@ -298,15 +307,20 @@ def front(
     sweep = sweep_specs(r_scales, pid_deadbands, pid_gain_scales, mpc_energy_weights)
     if not sweep:
         raise OptionError("the sweep is empty: give R scales, PID dead bands or gain scales, or MPC energy weights")
-    grid = weight_grid(weight_divisions) if preference_policies else []
+    grids = []
+    for spec in preference_policies:
+        # The distribution the policy was trained on, as its file records it (simplex otherwise).
+        _, factory = policy_factory(spec, vecnormalize)
+        mode = (getattr(factory, "env_kwargs", None) or {}).get("preference") or "simplex"
+        grids.append((mode, weight_grid(weight_divisions, mode)))
     scen = list(SCENARIOS) if scenarios is None else list(scenarios)
     common = dict(episodes=episodes, seed=seed, max_episode_steps=max_episode_steps, vecnormalize=vecnormalize,
                   progress=progress, keep_traces=True)
     res = evaluate([sp for sp, _, _ in sweep] + policies, scen, env_kwargs=env_kwargs, **common)
     names = res.settings["policies"]
     preference_runs = []
-    for spec in preference_policies:
-        kw = {**(env_kwargs or {}), "preference": "simplex"}
+    for spec, (mode, grid) in zip(preference_policies, grids):
+        kw = {**(env_kwargs or {}), "preference": mode}
         for w in grid:
             r = evaluate([spec], scen, env_kwargs=kw, reset_options={"weights": list(w)}, **common)
             preference_runs.append((r.settings["policies"][0], w, r))
@@ -364,7 +378,8 @@ def front(
     settings.update(r_scales=[float(x) for x in r_scales], pid_deadbands=[float(x) for x in pid_deadbands],
                     pid_gain_scales=[float(x) for x in pid_gain_scales],
                     mpc_energy_weights=[float(x) for x in mpc_energy_weights],
-                    weight_grid=[list(w) for w in grid], objectives=list(OBJECTIVES),
+                    weight_grids=[{"preference": m, "weights": [list(w) for w in g]} for m, g in grids],
+                    objectives=list(OBJECTIVES),
                     sweep="LQR/LQG: R = PAPER_R x scale, Q as eq. 38; PID: ballast_deadband (kg) and depth-loop "
                           "gain scale; MPC: energy weight",
                     hypervolume="moocore, objectives over the reference point (each objective's largest "
