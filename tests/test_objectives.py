@@ -287,8 +287,8 @@ def test_depth_energy_preferences_draw_on_their_line():
         assert w[0] == w[1] and w.sum() == pytest.approx(3.0)
         np.testing.assert_array_equal(obs[14:], (w / w.sum()).astype(np.float32))
         a.append(w[0] / 1.5)
-    # a uniform in [0, 1]: the default weights (a = 2/3) inside, a quarter of the draws below 1/4.
-    assert min(a) < 0.05 and max(a) > 0.95 and abs(np.mean(np.array(a) < 0.25) - 0.25) < 0.08
+    # a uniform in [1/3, 1], centred on the default weights (a = 2/3): half the draws below.
+    assert 1 / 3 <= min(a) < 0.38 and max(a) > 0.95 and abs(np.mean(np.array(a) < 2 / 3) - 0.5) < 0.1
     from vbs_gym.evaluation.front import weight_grid
 
     grid = weight_grid(3, "depth_energy")

@@ -98,9 +98,13 @@ pub fn draw_simplex(rng: &mut Stream) -> [f64; COUNT] {
 }
 
 /// Weights on the line where the arrival time and the hover error weigh alike, against the
-/// energy: (3a/2, 3a/2, 3 - 3a) with a uniform in [0, 1] (a = 2/3 gives the default weights).
+/// energy: (3a/2, 3a/2, 3 - 3a) with a uniform in [1/3, 1], centred on the default weights
+/// (a = 2/3): from (0.5, 0.5, 2), twice the default energy weight at half the depth weights, to
+/// (1.5, 1.5, 0), no energy cost. Below a = 1/3 energy weighs so much that not diving at all
+/// comes near the optimum (it is below a of about 0.1), and a learner that cannot yet tell
+/// the weights apart stops pumping.
 pub fn draw_depth_energy(rng: &mut Stream) -> [f64; COUNT] {
-    let a = rng::uniform(rng);
+    let a = (1.0 + 2.0 * rng::uniform(rng)) / 3.0;
     [1.5 * a, 1.5 * a, 3.0 - 3.0 * a]
 }
 

@@ -371,7 +371,7 @@ pub enum Preference {
     /// by the reset; observed (preference-conditioned policies).
     Simplex,
     /// Drawn per episode on the line where the arrival time and the hover error weigh alike,
-    /// traded against the energy: (3a/2, 3a/2, 3 - 3a), a uniform in [0, 1] (a = 2/3 is the
+    /// traded against the energy: (3a/2, 3a/2, 3 - 3a), a uniform in [1/3, 1] (a = 2/3 is the
     /// default weights); or given by the reset; observed. Weighing the two depth objectives
     /// alike keeps the step cost continuous at the band's edge, so that arriving pays at every
     /// draw (with a smaller arrival-time weight, staying out of the band can be cheaper).

@@ -43,7 +43,7 @@ _COMMON_ARGS = """\
     * ``preference``: ``"fixed"`` (default: every episode uses ``reward_weights``),
       ``"simplex"`` or ``"depth_energy"`` (preference-conditioned: each episode draws its
       weights, uniformly on the simplex times 3, or on the line (3a/2, 3a/2, 3 - 3a) with a
-      uniform in [0, 1] where the two depth objectives weigh alike against the energy; or
+      uniform in [1/3, 1] where the two depth objectives weigh alike against the energy; or
       takes ``reset(options={"weights": [w1, w2, w3]})``; the observation ends with the
       weights over their sum, three entries in [0, 1]).
     * ``obs_estimate``: ``True`` appends the tuned LQG's Kalman estimate (six entries: heave

@@ -169,9 +169,11 @@ class EvalResult:
 
     def table(self) -> str:
         # The seven means first, in their old order (scripts split the table on spaces), then
-        # the robustness metrics and the intervals (no spaces inside a cell).
+        # the robustness metrics and the intervals (no spaces inside a cell), then the
+        # objectives (the energy objective is energy_Wh in J).
         heads = ("policy", "scenario", "rmse_m", "over_m", "settle_s", "energy_Wh", "pitch_deg", "success", "return",
-                 "rmse_ci95", "rmse_std", "cvar50", "fail", "revs", "limit_s", "energy_ci95", "return_ci95")
+                 "rmse_ci95", "rmse_std", "cvar50", "fail", "revs", "limit_s", "energy_ci95", "return_ci95",
+                 "arrive_s", "hover_m2s", "hover_ci95")
 
         def f(v, d):
             return "-" if v is None else f"{v:.{d}f}"
@@ -188,6 +190,7 @@ class EvalResult:
                 ci(r.get("depth_rmse_m_ci95"), 3), f(r.get("depth_rmse_std_m"), 3), f(r.get("depth_rmse_cvar50_m"), 3),
                 f(r.get("failure_rate"), 2), f(r.get("pump_reversals"), 0), f(r.get("time_at_limit_s"), 0),
                 ci(r.get("energy_wh_ci95"), 2), ci(r.get("mean_return_ci95"), 1),
+                f(r.get("arrival_time_s"), 0), f(r.get("hover_error_m2s"), 2), ci(r.get("hover_error_m2s_ci95"), 2),
             ])
         widths = [max(len(h), *(len(d[j]) for d in data)) if data else len(h) for j, h in enumerate(heads)]
         lines = ["  ".join(h.ljust(w) if j < 2 else h.rjust(w) for j, (h, w) in enumerate(zip(heads, widths)))]

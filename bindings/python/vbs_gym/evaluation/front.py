@@ -99,12 +99,14 @@ def weight_grid(divisions: int = 3, preference: str = "simplex") -> list[tuple[f
     distribution it was trained on (times 3, the environments' convention, so that the default
     weights, all 1, are the centre): for ``"simplex"`` the simplex lattice with ``divisions``
     steps per axis (10 points for 3); for ``"depth_energy"`` the line (3a/2, 3a/2, 3 - 3a) at
-    a = j / (2 divisions), j = 0 .. 2 divisions (7 points for 3, a = 2/3 among them)."""
+    a = 1/3 + 2j / (6 divisions), j = 0 .. 2 divisions, over the draw's range [1/3, 1] (7
+    points for 3, a = 2/3 among them)."""
     if isinstance(divisions, bool) or not isinstance(divisions, int) or divisions < 1:
         raise OptionError(f"the weight grid needs a positive number of divisions, got {divisions!r}")
     k = divisions
     if preference == "depth_energy":
-        return [(1.5 * j / (2 * k), 1.5 * j / (2 * k), 3.0 - 3.0 * j / (2 * k)) for j in range(2 * k + 1)]
+        line = [(1.0 + j / k) / 3.0 for j in range(2 * k + 1)]
+        return [(1.5 * a, 1.5 * a, 3.0 - 3.0 * a) for a in line]
     if preference != "simplex":
         raise OptionError(f"no weight grid for preference {preference!r}: 'simplex' or 'depth_energy'")
     return [(3.0 * a / k, 3.0 * b / k, 3.0 * (k - a - b) / k) for a in range(k + 1) for b in range(k + 1 - a)]

@@ -24,13 +24,16 @@ VBSHover-v1:
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), log_std_init=-2.5)"
   # Training environments: residual pump commands over the tuned LQG, its estimate observed,
-  # targets drawn in [10, 62] m, 600-step episodes; the evaluation uses the standard 1200-step
-  # scenario suite.
+  # targets drawn in [10, 62] m, 600-step episodes, in a disturbed sea: domain randomisation
+  # (drag, z_G, trim mass, density, noise) and a payload released in every episode. The LQG has
+  # no integral action and loses the depth after a release; the residual sees the depth-error
+  # integral and learns to recover. The evaluation uses the standard 1200-step scenario suite.
   env_kwargs:
     action_mode: residual
     obs_estimate: true
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
+    params: {randomization: {enabled: true}, water: {payload: {enabled: true}}}
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

@@ -3,7 +3,8 @@
 # observation shows them (preference="depth_energy", docs/model.md section 12: the arrival time
 # and the hover error weigh alike, against the pump energy), so one policy learns the trade-off
 # between holding the depth and saving energy. `vbs-gym front --preference-policy` evaluates it
-# at a grid of weights on that line. Otherwise ppo_mlp.yaml. (With preference="simplex", low
+# at a grid of weights on that line. With the LQG's estimate in the observation (obs_estimate,
+# as ppo_mlp_estimate.yaml). Otherwise ppo_mlp.yaml. (With preference="simplex", low
 # arrival-time weights make staying out of the band the optimum, and the policy learns to.)
 VBSHover-v1:
   n_envs: 64                 # one native batch (VBSVecEnv)
@@ -32,6 +33,7 @@ VBSHover-v1:
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
     preference: depth_energy
+    obs_estimate: true
   stagger: true
   eval_freq: 500000
   eval_episodes: 16
