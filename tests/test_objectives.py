@@ -293,3 +293,13 @@ def test_depth_energy_preferences_draw_on_their_line():
 
     grid = weight_grid(3, "depth_energy")
     assert len(grid) == 7 and (1.0, 1.0, 1.0) in [tuple(round(x, 12) for x in w) for w in grid]
+
+
+def test_evaluate_scores_every_return_at_the_given_weights():
+    w = [0.5, 2.0, 1.0]
+    r = vbs_gym.evaluate(["pid"], ["nominal"], episodes=3, max_episode_steps=300, weights=w)
+    (row,) = r.rows
+    expected = -(0.5 * row["arrival_time_s"] / 1.0 + 2.0 * row["hover_error_m2s"] / 1.0 + row["energy_j"] / 500.0)
+    assert row["mean_return"] == pytest.approx(expected, rel=1e-9) and r.settings["weights"] == w
+    with pytest.raises(vbs_gym.OptionError):
+        vbs_gym.evaluate(["pid"], ["nominal"], episodes=1, max_episode_steps=5, weights=[1.0, 1.0])

@@ -52,7 +52,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from .. import _core
+from .. import _config, _core
 from .._core import OptionError
 from .metrics import (
     CI_METRICS,
@@ -280,6 +280,7 @@ def evaluate(
     keep_traces: bool = False,
     plots: str | os.PathLike | None = None,
     reset_options: Mapping[str, Any] | None = None,
+    weights: Sequence[float] | None = None,
 ) -> EvalResult:
     """Run each policy on each scenario (``episodes`` episodes at once, seeds ``seed + i``,
     the same for every policy) and return the mean metrics (see the module docstring).
@@ -290,6 +291,10 @@ def evaluate(
     progress bar on stderr (default: when stderr is a terminal). ``plots``: a directory for
     trace plots. ``reset_options``: options of every run's reset (``{"weights": [w1, w2, w3]}``
     for a preference-conditioned policy, with ``env_kwargs={"preference": "simplex"}``).
+    ``weights``: the objective weights every row's return is scored at, three numbers in
+    :data:`OBJECTIVES` order: a preference-conditioned policy (one whose file names a
+    ``preference``) is given them at its resets, the others' environments use them as
+    ``reward_weights``; so every row's ``mean_return`` is at the same weights.
     """
     if isinstance(policies, (str, bytes)) or callable(policies):
         policies = [policies]
@@ -303,6 +308,11 @@ def evaluate(
             raise OptionError(f"unknown scenario {s!r}: the suite is {', '.join(SCENARIOS)}")
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise OptionError(f"episodes must be a positive int, got {episodes!r}")
+    if weights is not None:
+        w = np.asarray(weights, dtype=float)
+        if w.shape != (len(OBJECTIVES),) or not np.all(np.isfinite(w)) or np.any(w < 0) or not np.any(w > 0):
+            raise OptionError(f"weights must be {len(OBJECTIVES)} finite numbers >= 0, not all 0, got {weights!r}")
+        weights = [float(x) for x in w]
     if progress is None:
         progress = sys.stderr.isatty()
     # Steps per run, for the progress bar.
@@ -320,9 +330,15 @@ def evaluate(
                 # The environments this policy needs (a trained policy's action mode, its
                 # observation and action parameters) over the scenario's.
                 kw = policy_kwargs_over(scenario_kwargs(s, env_kwargs), getattr(factory, "env_kwargs", {}))
+                options = reset_options
+                if weights is not None:
+                    if kw.get("preference", "fixed") == "fixed":
+                        kw["reward_weights"] = dict(zip(_config.REWARD_WEIGHT_KEYS, weights))
+                    else:
+                        options = {**(reset_options or {}), "weights": weights}
                 bar.describe(f"{name} / {s}")
                 t1 = time.perf_counter()
-                per_ep, tr = run_policy(factory, kw, episodes, seed, max_episode_steps, bar, reset_options)
+                per_ep, tr = run_policy(factory, kw, episodes, seed, max_episode_steps, bar, options)
                 row: dict[str, Any] = {"policy": name, "scenario": s, "episodes": episodes}
                 row.update(aggregate(per_ep))
                 row["arrived_rate"] = float(np.mean(np.isfinite(per_ep["depth_rmse_m"])))
@@ -338,6 +354,7 @@ def evaluate(
         "episodes": episodes,
         "seed": seed,
         "max_episode_steps": steps,
+        "weights": weights,
         "wall_s": round(time.perf_counter() - t0, 3),
         "vbs_gym": _core.__version__,
     }

@@ -324,7 +324,7 @@ def front(
     for spec, (mode, grid) in zip(preference_policies, grids):
         kw = {**(env_kwargs or {}), "preference": mode}
         for w in grid:
-            r = evaluate([spec], scen, env_kwargs=kw, reset_options={"weights": list(w)}, **common)
+            r = evaluate([spec], scen, env_kwargs=kw, weights=list(w), **common)
             preference_runs.append((r.settings["policies"][0], w, r))
     n_sweep = len(sweep)
     keep = (*OBJECTIVES, *(f"{m}_ci95" for m in OBJECTIVES), "depth_rmse_m", "energy_wh", "mean_return",

@@ -33,11 +33,24 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-episode-steps", type=int, default=None, help="shorter horizon (control steps)")
     p.add_argument("--params", default=None, help="a parameter JSON file every scenario starts from")
     p.add_argument("--vecnormalize", default=None, help="VecNormalize statistics for the SB3 policies")
+    p.add_argument("--weights", default=None, metavar="W1,W2,W3",
+                   help="score every return at these objective weights (arrival time, hover error, energy): a "
+                        "preference-conditioned policy is given them, the others' environments weigh by them "
+                        "(default: each policy's own, 1,1,1 for the classical controllers)")
     p.add_argument("--json", default=None, metavar="PATH", help="write the results as JSON")
     p.add_argument("--csv", default=None, metavar="PATH", help="write the results as CSV")
     p.add_argument("--plots", default=None, metavar="DIR", help="write trace plots (PNG) to DIR")
     p.add_argument("--progress", dest="progress", action="store_true", default=None, help="show a progress bar")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+
+
+def _weights(text: str) -> list[float]:
+    from .._core import OptionError
+
+    try:
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        raise OptionError(f"--weights takes three numbers separated by commas, got {text!r}") from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -53,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
         vecnormalize=args.vecnormalize,
         progress=args.progress,
         plots=args.plots,
+        weights=None if args.weights is None else _weights(args.weights),
     )
     print(result.table())
     print(f"\n{args.episodes} episodes per row, {result.settings['max_episode_steps']} steps; "
