@@ -14,8 +14,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 AGENTS = ROOT / "agents"
-POLICY = AGENTS / "policies" / "ppo_lqr_gains.zip"
-STATS = AGENTS / "policies" / "ppo_lqr_gains_vecnormalize.pkl"
+POLICY = AGENTS / "policies" / "ppo_lqg_residual.zip"
+STATS = AGENTS / "policies" / "ppo_lqg_residual_vecnormalize.pkl"
 VBS_GYM = [sys.executable, "-m", "vbs_gym"]
 
 pytest.importorskip("stable_baselines3")
@@ -156,27 +156,23 @@ def test_residual_policy_starts_as_the_lqr():
     np.testing.assert_allclose(a, lqr(obs), atol=0.05)  # the residual head starts near zero
 
 
-def test_shipped_policy_loads_from_its_pickled_class_path():
-    """The shipped zip pickles vbs_gym.train.ResidualLQRPolicy and vbs_gym.train.DepthFeatures
-    (the classes' home before vbs_gym.policies): that path still names the same classes."""
-    import zipfile
-
-    from stable_baselines3 import PPO
-
+def test_the_policy_classes_keep_their_former_import_path():
+    """Models saved before vbs_gym.policies pickled vbs_gym.train.ResidualLQRPolicy and
+    vbs_gym.train.DepthFeatures: that path still names the same classes."""
     import vbs_gym.policies
     import vbs_gym.train
 
-    data = json.loads(zipfile.ZipFile(POLICY).read("data"))
-    assert data["policy_class"]["__module__"] == "vbs_gym.train"
     assert vbs_gym.train.ResidualLQRPolicy is vbs_gym.policies.ResidualLQRPolicy
     assert vbs_gym.train.DepthFeatures is vbs_gym.policies.DepthFeatures
-    model = PPO.load(POLICY, device="cpu")
-    assert type(model.policy) is vbs_gym.policies.ResidualLQRPolicy
-    assert type(model.policy.features_extractor) is vbs_gym.policies.DepthFeatures
 
 
 def test_shipped_policy_eval():
-    """The shipped policy (agents/policies) through `vbs-gym eval` on one scenario."""
+    """The shipped structured policy (agents/policies: PPO residual over the tuned LQG) through
+    `vbs-gym eval` on one scenario: it carries its action mode and observation option."""
+    import zipfile
+
+    kwargs = json.loads(zipfile.ZipFile(POLICY).read("data"))["vbs_env_kwargs"]
+    assert kwargs["action_mode"] == "residual" and kwargs["obs_estimate"] is True
     assert POLICY.exists() and STATS.exists(), "agents/policies/ must hold the shipped policy"
     p = _run(VBS_GYM + ["eval", "--policy", f"{POLICY}@{STATS}", "--policy", "lqr", "--scenario", "nominal",
                         "--episodes", "4", "--no-progress", "--json", os.devnull])

@@ -300,6 +300,11 @@ def _run(cmd, timeout=300, **env_vars):
     ("sac", "sac_mlp.yaml", ["learning_starts:500", "batch_size:64", "buffer_size:10000"],
      {"action_mode": "heave_trim", "setpoint_exponent": 3,
       "params": {"action": {"ballast_gain": 0.25, "command_weight": 0.5}}}),
+    ("ppo", "ppo_mlp_estimate.yaml", ["n_steps:64", "batch_size:512"],
+     {"action_mode": "heave_trim", "setpoint_exponent": 3, "obs_estimate": True}),
+    ("ppo", "ppo_lqg_residual.yaml", ["n_steps:64", "batch_size:512"], {"action_mode": "residual", "obs_estimate": True}),
+    ("ppo", "ppo_preference.yaml", ["n_steps:64", "batch_size:512"],
+     {"action_mode": "heave_trim", "setpoint_exponent": 3, "preference": "depth_energy", "obs_estimate": True}),
 ])
 def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, config, hp, env_kwargs):
     """Each recommended config trains for a few thousand steps with its own settings (plain

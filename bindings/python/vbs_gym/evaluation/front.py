@@ -212,19 +212,20 @@ class FrontResult:
         markers = "*Dsvp^<>hX"
         written = []
         for s, d in self.scenarios.items():
-            fig = Figure(figsize=(12, 5.5))
+            fig = Figure(figsize=(12, 6.5))
             FigureCanvasAgg(fig)
             axes = [fig.add_subplot(1, 2, k + 1) for k in range(2)]
             hv = d["hypervolume"]
             for ax, metric, label in zip(axes, ("hover_error_m2s", "arrival_time_s"),
                                          ("hover squared error after arrival (m^2 s)", "arrival time (s)")):
                 families = sorted({p["family"] for p in d["points"]}, key=lambda f: (f not in FAMILIES, f))
+                others = iter(("tab:red", "tab:cyan", "tab:brown", "tab:olive", "tab:gray"))
                 for fam in families:
                     pts = [p for p in d["points"] if p["family"] == fam and p[metric] is not None]
                     pts.sort(key=lambda p: p["energy_j"])
+                    colour = colours[fam] if fam in colours else next(others, "black")
                     if not pts:
                         continue
-                    colour = colours.get(fam, "tab:red")
                     name = f"{fam.upper() if fam in FAMILIES else fam} (HV {hv[fam]['value']:.3f})"
                     ax.plot([p["energy_j"] / 1000 for p in pts], [p[metric] for p in pts], "-", color=colour,
                             lw=1.0, label=name)
@@ -242,10 +243,10 @@ class FrontResult:
                 ax.set_xlabel("pump energy per episode (kJ)")
                 ax.set_ylabel(label)
                 ax.grid(True, which="both", lw=0.3, alpha=0.5)
-            axes[0].legend(fontsize=7, loc="best")
+            fig.legend(*axes[0].get_legend_handles_labels(), fontsize=7, loc="lower center", ncol=3, frameon=False)
             fig.suptitle(f"{s}: the objective space ({self.settings['episodes']} episodes; filled: on a front; "
                          f"classical HV {hv['classical']['value']:.3f})", fontsize=9)
-            fig.tight_layout()
+            fig.tight_layout(rect=(0, 0.16, 1, 1))
             path = os.path.join(os.fspath(directory), f"front_{s}.png")
             fig.savefig(path, dpi=110)
             written.append(path)

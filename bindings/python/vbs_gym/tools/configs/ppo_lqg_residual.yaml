@@ -7,7 +7,7 @@
 # about 0.08 of the maximum flow) so that the first rollouts are near the LQG.
 VBSHover-v1:
   n_envs: 64                 # one native batch (VBSVecEnv)
-  n_timesteps: !!float 12e6
+  n_timesteps: !!float 8e6
   policy: 'MlpPolicy'
   # clip_reward is lifted so that the normalised reward keeps the termination cost's ordering
   # (with SB3's default of 10 a crash would cost the same as a few bad steps).
@@ -24,17 +24,14 @@ VBSHover-v1:
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), log_std_init=-2.5)"
   # Training environments: residual pump commands over the tuned LQG, its estimate observed,
-  # targets drawn in [10, 62] m, 600-step episodes, in a disturbed sea: domain randomisation
-  # (drag, z_G, trim mass, density, noise) and a payload released in every episode, at 50-450 s
-  # so that most of each episode follows it. The LQG has no integral action and loses the
-  # depth after a release; the residual sees the depth-error integral and learns to recover.
-  # The evaluation uses the standard 1200-step scenario suite.
+  # targets drawn in [10, 62] m, 600-step episodes; the evaluation uses the standard 1200-step
+  # scenario suite. (Training in a disturbed sea instead, ppo_lqg_residual_disturbed.yaml, an
+  # experiment, held the depth after a payload release no better and cost nominal return.)
   env_kwargs:
     action_mode: residual
     obs_estimate: true
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
-    params: {randomization: {enabled: true}, water: {payload: {enabled: true, release_time: [50.0, 450.0]}}}
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

@@ -28,7 +28,6 @@ VBSHover-v1:
     setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
-    start_depth: [0.0, 62.0]   # exploring starts: at rest at a drawn depth (the evaluation starts at the surface)
     obs_estimate: true
   stagger: true
   eval_freq: 500000

@@ -8,7 +8,7 @@
 # arrival-time weights make staying out of the band the optimum, and the policy learns to.)
 VBSHover-v1:
   n_envs: 64                 # one native batch (VBSVecEnv)
-  n_timesteps: !!float 8e6
+  n_timesteps: !!float 12e6
   policy: 'MlpPolicy'
   # clip_reward is lifted so that the normalised reward keeps the termination cost's ordering
   # (with SB3's default of 10 a crash would cost the same as a few bad steps).
