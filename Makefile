@@ -62,11 +62,17 @@ RLLIB_PY := $(RLLIB_VENV)/bin/python
 RLLIB_STAMP := $(RLLIB_VENV)/.installed
 RLLIB_PINS := "ray[rllib]==2.61.0" "gymnasium==1.2.2" "torch==2.15.0" numpy pytest pyyaml
 
+# A side venv (1: its folder, 2: its pins) that puts bindings/python, with the _core.abi3.so that
+# `develop` built there, on its path by a .pth file instead of building the package again.
+define side_venv
+	test -x $(1)/bin/python || $(UV) venv -q $(1) --python $(PY)
+	$(UV) pip install -q --python $(1)/bin/python $(2)
+	echo "$(abspath bindings/python)" > "$$($(1)/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/vbs_gym_src.pth"
+	touch $(1)/.installed
+endef
+
 $(RLLIB_STAMP): pyproject.toml | $(STAMP)
-	test -x $(RLLIB_PY) || $(UV) venv -q $(RLLIB_VENV) --python $(PY)
-	$(UV) pip install -q --python $(RLLIB_PY) $(RLLIB_PINS)
-	echo "$(abspath bindings/python)" > "$$($(RLLIB_PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/vbs_gym_src.pth"
-	touch $@
+	$(call side_venv,$(RLLIB_VENV),$(RLLIB_PINS))
 
 test-rllib: develop $(RLLIB_STAMP)
 	$(RLLIB_PY) -m pytest tests/test_rllib.py -p no:cacheprovider
@@ -82,10 +88,7 @@ MORL_STAMP := $(MORL_VENV)/.installed
 MORL_PINS := "mo-gymnasium==1.3.3" "morl-baselines==1.3.0" "gymnasium==1.4.0" "torch==2.15.0" numpy pytest pyyaml
 
 $(MORL_STAMP): pyproject.toml | $(STAMP)
-	test -x $(MORL_PY) || $(UV) venv -q $(MORL_VENV) --python $(PY)
-	$(UV) pip install -q --python $(MORL_PY) $(MORL_PINS)
-	echo "$(abspath bindings/python)" > "$$($(MORL_PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/vbs_gym_src.pth"
-	touch $@
+	$(call side_venv,$(MORL_VENV),$(MORL_PINS))
 
 test-morl: develop $(MORL_STAMP)
 	$(MORL_PY) -m pytest tests/test_morl.py -p no:cacheprovider
