@@ -78,7 +78,7 @@ def test_morl_baselines_capql_trains_on_the_mo_env():
     )
     agent = CAPQL(env, learning_rate=3e-4, gamma=0.99, buffer_size=20_000, net_arch=[64, 64], batch_size=64,
                   learning_starts=500, log=False, seed=0, device="cpu")
-    agent.train(total_timesteps=2_000, eval_env=None, ref_point=None)
+    agent.train(total_timesteps=3_000, eval_env=None, ref_point=None)
     obs, _ = env.reset(seed=1)
     action = agent.eval(obs, np.array([0.5, 0.3, 0.2], dtype=np.float32))
     assert np.shape(action) == (2,) and np.all(np.abs(action) <= 1.0 + 1e-6)
