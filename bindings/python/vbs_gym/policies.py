@@ -3,8 +3,9 @@
 - :class:`DepthFeatures`: a features extractor adding fine-scale copies of the depth error and
   the heave velocity to the observation;
 - :class:`ResidualLQRPolicy`: an actor-critic whose action mean is a (learnable) linear state
-  feedback started at the paper's LQR, plus an optional MLP residual; the shipped policy
-  (``agents/policies/ppo_lqr_gains.zip``) is one;
+  feedback started at the paper's LQR, plus an optional MLP residual (``ppo_lqr_gains.yaml``,
+  the former structured entry; today's is the environment's ``action_mode="residual"`` on the
+  tuned LQG with a plain ``MlpPolicy``);
 - :func:`lqr_obs_gain`: the digital LQR baseline as a matrix on the scaled observation.
 
 Saved models pickle these classes by their import path. Models saved before the tools moved
