@@ -13,6 +13,34 @@ fn noisy_params() -> Params {
     p
 }
 
+/// [`noisy_params`] with the per-episode weights drawn and observed, and the LQG beside the step
+/// (the residual action mode and the estimate observation) on a synthetic, stable design: every
+/// new state of the lanes (weights, arrival, estimate) is in play.
+fn conditioned_params() -> Params {
+    use env_core::estimator::Estimator;
+    use env_core::params::{ActionMode, Preference};
+    let mut p = noisy_params();
+    p.reward.preference = Preference::Simplex;
+    p.action.mode = ActionMode::Residual;
+    p.observation.estimate = true;
+    let mut e = Estimator {
+        equilibrium: [0.0; 6],
+        a_d: [[0.0; 6]; 6],
+        b_d: [[0.0; 2]; 6],
+        filter_gain: [[0.0; 6]; 6],
+        gain: [[0.0; 6]; 2],
+    };
+    for k in 0..6 {
+        e.a_d[k][k] = 0.95;
+        e.filter_gain[k][k] = 0.4;
+    }
+    e.b_d[4][0] = 1.0;
+    e.b_d[5][1] = 1.0;
+    e.gain = [[0.2, 0.0, 0.1, 0.002, 0.01, 0.0], [0.2, 0.0, -0.1, 0.002, 0.0, 0.01]];
+    p.estimator = Some(e);
+    p
+}
+
 fn actions(n: usize, k: usize) -> Vec<f64> {
     (0..2 * n)
         .map(|j| (((j * 7 + k * 13) % 17) as f64 / 8.0 - 1.0) * 1.1)
@@ -21,7 +49,11 @@ fn actions(n: usize, k: usize) -> Vec<f64> {
 
 /// Steps and returns every output, flattened to bits.
 fn trajectory(n: usize, threads: usize, seeds: &[u64], steps: usize) -> Vec<u64> {
-    let mut env = BatchEnv::new(noisy_params(), n, 0).unwrap();
+    trajectory_of(noisy_params(), n, threads, seeds, steps)
+}
+
+fn trajectory_of(p: Params, n: usize, threads: usize, seeds: &[u64], steps: usize) -> Vec<u64> {
+    let mut env = BatchEnv::new(p, n, 0).unwrap();
     env.set_threads(threads).unwrap();
     let mut obs = vec![0.0; n * env.obs_dim()];
     env.reset(
@@ -41,6 +73,9 @@ fn trajectory(n: usize, threads: usize, seeds: &[u64], steps: usize) -> Vec<u64>
                 .chain(&out.depth)
                 .chain(&out.ballast)
                 .chain(&out.step_energy)
+                .chain(&out.vector_reward)
+                .chain(&out.reward_weights)
+                .chain(&out.arrived)
                 .map(|x| x.to_bits()),
         );
         // Reset a rotating subset mid-run, continuing their streams.
@@ -69,10 +104,25 @@ fn one_and_two_threads_are_bit_identical() {
 }
 
 #[test]
+fn drawn_weights_and_the_lqg_beside_the_step_are_bit_identical_across_threads() {
+    let seeds: Vec<u64> = (0..70).map(|i| 3 * i + 2).collect();
+    let p = conditioned_params;
+    let one = trajectory_of(p(), 70, 1, &seeds, 25);
+    assert_eq!(one, trajectory_of(p(), 70, 2, &seeds, 25));
+    assert_eq!(one, trajectory_of(p(), 70, 3, &seeds, 25));
+    // And env i of the batch is env i alone (the block and the scalar kernels agree).
+    check_batch_equals_singles(p());
+}
+
+#[test]
 fn a_batch_of_n_equals_n_batches_of_one() {
+    check_batch_equals_singles(noisy_params());
+}
+
+fn check_batch_equals_singles(p: Params) {
     let n = 19;
     let seeds: Vec<u64> = (0..n as u64).map(|i| 1000 + 3 * i).collect();
-    let mut batch = BatchEnv::new(noisy_params(), n, 0).unwrap();
+    let mut batch = BatchEnv::new(p.clone(), n, 0).unwrap();
     let mut obs = vec![0.0; n * batch.obs_dim()];
     batch
         .reset(
@@ -84,7 +134,7 @@ fn a_batch_of_n_equals_n_batches_of_one() {
     let mut singles: Vec<(BatchEnv, StepOutput)> = seeds
         .iter()
         .map(|&s| {
-            let mut e = BatchEnv::new(noisy_params(), 1, 0).unwrap();
+            let mut e = BatchEnv::new(p.clone(), 1, 0).unwrap();
             let mut o = vec![0.0; e.obs_dim()];
             e.reset(&[true], &[Some(s)], &mut o).unwrap();
             let out = StepOutput::new(&e);
@@ -101,6 +151,7 @@ fn a_batch_of_n_equals_n_batches_of_one() {
             assert_eq!(o.obs[..], out.obs[d * i..d * (i + 1)], "env {i} step {k}");
             assert_eq!(o.reward[0].to_bits(), out.reward[i].to_bits());
             assert_eq!(o.depth[0].to_bits(), out.depth[i].to_bits());
+            assert_eq!(o.vector_reward[..], out.vector_reward[3 * i..3 * i + 3]);
         }
     }
 }
