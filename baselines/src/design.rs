@@ -288,6 +288,20 @@ impl KalmanDesign {
     }
 }
 
+/// An LQG's design as env-core's [`env_core::estimator::Estimator`] (the parameters'
+/// `estimator`), which the core runs beside the step for the residual action mode and the
+/// estimate observation: the LQR's equilibrium, zero-order-hold matrices and digital gain, and
+/// the Kalman filter gain.
+pub fn estimator(lqr: &LqrDesign, kalman: &KalmanDesign) -> env_core::estimator::Estimator {
+    env_core::estimator::Estimator {
+        equilibrium: lqr.equilibrium,
+        a_d: lqr.a_d,
+        b_d: lqr.b_d,
+        filter_gain: kalman.filter_gain,
+        gain: lqr.gain_digital,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -322,19 +336,5 @@ mod tests {
         assert!(LqrDesign::new(&p, 60.0, PAPER_Q, PAPER_R, 0.0).is_err());
         assert!(LqrDesign::paper(&Params::buoy(), 1.0).is_err());
         assert!(LqrDesign::paper(&p, -1.0).is_err());
-    }
-}
-
-/// An LQG's design as env-core's [`env_core::estimator::Estimator`] (the parameters'
-/// `estimator`), which the core runs beside the step for the residual action mode and the
-/// estimate observation: the LQR's equilibrium, zero-order-hold matrices and digital gain, and
-/// the Kalman filter gain.
-pub fn estimator(lqr: &LqrDesign, kalman: &KalmanDesign) -> env_core::estimator::Estimator {
-    env_core::estimator::Estimator {
-        equilibrium: lqr.equilibrium,
-        a_d: lqr.a_d,
-        b_d: lqr.b_d,
-        filter_gain: kalman.filter_gain,
-        gain: lqr.gain_digital,
     }
 }
