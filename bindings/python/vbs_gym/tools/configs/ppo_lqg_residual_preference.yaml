@@ -1,10 +1,10 @@
 # PPO residual over the tuned LQG, preference-conditioned (rl-zoo3 layout; see ppo.yaml for
 # the keys of vbs_gym.tools.train): ppo_lqg_residual.yaml's structured entry, with each training
-# episode's objective weights drawn on the depth-energy line (preference="depth_energy",
-# docs/model.md section 12) and shown in the observation, so that one residual policy learns
-# the trade-off around the LQG between holding the depth and saving pump energy. A larger
-# initial exploration noise than the single-weight residual (log_std_init -1.5), to reach the
-# low-energy end.
+# episode's objective weights drawn on the whole simplex (preference="simplex", docs/model.md
+# section 12) and shown in the observation, so that one residual policy learns the trade-offs
+# around the LQG. The LQG dives whatever the weights, so the simplex's low arrival-time
+# weights do not stop the dive as they do a plain MLP's (docs/experiments.md, rows 4 and 10).
+# A larger initial exploration noise than the single-weight residual (log_std_init -1.5).
 VBSHover-v1:
   n_envs: 64                 # one native batch (VBSVecEnv)
   n_timesteps: !!float 12e6
@@ -25,13 +25,13 @@ VBSHover-v1:
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), log_std_init=-1.5)"
   # Training environments: residual pump commands over the tuned LQG, its estimate observed,
   # targets drawn in [10, 62] m, 600-step episodes, the objective weights drawn per episode on
-  # the depth-energy line and observed. The evaluation uses the standard 1200-step suite.
+  # the simplex and observed. The evaluation uses the standard 1200-step suite.
   env_kwargs:
     action_mode: residual
     obs_estimate: true
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
-    preference: depth_energy
+    preference: simplex
   stagger: true
   eval_freq: 500000
   eval_episodes: 16
