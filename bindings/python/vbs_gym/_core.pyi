@@ -111,6 +111,11 @@ def objective_params(params_json: str | None = None, base: str = "auv") -> dict[
     ``weights``, ``arrival_band`` (m), ``observed_weights`` (preference-conditioned)."""
     ...
 
+def lqg_estimator(params_json: str | None = None, base: str = "auv", r: Sequence[float] | None = None) -> str:
+    """The LQG's design (R = ``r``, the paper's Q, the default Kalman filter) as the parameters'
+    ``estimator``, JSON text: what the residual action mode and the estimate observation run."""
+    ...
+
 def observation_names(params_json: str | None = None, base: str = "auv") -> list[str]:
     """The observation's entry names in row order (the weights last when preference-conditioned)."""
     ...
