@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+import vbs_gym
 from vbs_gym import VBSBuoyEnv, VBSHoverEnv
 
 from _helpers import SHORT, assert_same
@@ -36,7 +37,7 @@ def test_vbs_vec_env_protocol():
 
     from vbs_gym.sb3 import VBSVecEnv
 
-    venv = VBSVecEnv(4, **SHORT)
+    venv = VBSVecEnv(4, info_keys="all", **SHORT)
     assert isinstance(venv, VecEnv) and venv.num_envs == 4
     assert venv.seed(10) == [10, 11, 12, 13]
     obs = venv.reset()
@@ -158,3 +159,41 @@ def test_torchrl_gym_wrapper(mode):
     assert td["next", "observation"].shape == (4, 100, 14)
     assert td["next", "done"].any()  # crossed episode ends (30-step episodes)
     env.close()
+
+
+def test_the_sb3_adapter_builds_only_what_sb3_reads_unless_asked():
+    """By default each step's infos hold SB3's keys only (TimeLimit.truncated; at an episode's
+    end terminal_observation and is_success); info_keys adds the environment's keys; the
+    trajectories do not depend on it."""
+    pytest.importorskip("stable_baselines3")
+    from vbs_gym.sb3 import VBSVecEnv
+
+    lean, full, some = (VBSVecEnv(5, info_keys=k, **SHORT) for k in ((), "all", ("depth", "vector_reward")))
+    for v in (lean, full, some):
+        v.seed(3)
+    obs = [v.reset() for v in (lean, full, some)]
+    assert lean.reset_infos == [{}] * 5 and set(some.reset_infos[0]) == {"depth", "vector_reward"}
+    rng = np.random.default_rng(0)
+    ended = 0
+    for _ in range(70):
+        a = rng.uniform(-1, 1, (5, 2)).astype(np.float32)
+        outs = [v.step(a) for v in (lean, full, some)]
+        for o, r, d, _ in outs[1:]:
+            np.testing.assert_array_equal(o, outs[0][0])
+            np.testing.assert_array_equal(r, outs[0][1])
+            np.testing.assert_array_equal(d, outs[0][2])
+        _, _, dones, infos = outs[0]
+        _, _, _, infos_full = outs[1]
+        for i in range(5):
+            sb3_keys = {"TimeLimit.truncated"} | ({"terminal_observation", "is_success"} if dones[i] else set())
+            assert set(infos[i]) == sb3_keys
+            assert set(infos_full[i]) == sb3_keys | set(vbs_gym._core.INFO_KEYS)
+            assert set(outs[2][3][i]) == sb3_keys | {"depth", "vector_reward"}
+            if dones[i]:
+                ended += 1
+                np.testing.assert_array_equal(infos[i]["terminal_observation"], infos_full[i]["terminal_observation"])
+    assert ended >= 5
+    with pytest.raises(vbs_gym.OptionError, match="unknown info keys"):
+        VBSVecEnv(2, info_keys=("depht",))
+    with pytest.raises(vbs_gym.OptionError):
+        VBSVecEnv(2, info_keys="some")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -57,24 +58,26 @@ def spaces_for(config: EnvConfig) -> tuple[spaces.Box, spaces.Box]:
 _ROW_TEMPLATE = dict.fromkeys(INFO_KEYS)
 
 
-def info_row(info: dict[str, np.ndarray], i: int) -> dict[str, Any]:
-    """Environment i's info from the batch's info arrays: floats, and arrays per tank."""
+def info_row(info: dict[str, np.ndarray], i: int, keys: Sequence[str] = INFO_KEYS) -> dict[str, Any]:
+    """Environment i's info from the batch's info arrays (``keys``, all by default): floats, and
+    arrays per tank or per objective."""
     out: dict[str, Any] = {}
-    for k in INFO_KEYS:
+    for k in keys:
         v = info[k]
         out[k] = v[i].copy() if k in PER_ROW else float(v[i])
     return out
 
 
-def info_rows(info: dict[str, np.ndarray]) -> list[dict[str, Any]]:
-    """Every environment's info (``[info_row(info, i) for i in range(n)]``, the same values and
-    types), built column by column: SB3 wants one dict per environment per step, and this is
+def info_rows(info: dict[str, np.ndarray], keys: Sequence[str] = INFO_KEYS) -> list[dict[str, Any]]:
+    """Every environment's info (``[info_row(info, i, keys) for i in range(n)]``, the same values
+    and types), built column by column: SB3 wants one dict per environment per step, and this is
     several times quicker than indexing the arrays environment by environment."""
     n = len(info[INFO_KEYS[0]])
     # Copies of a dict that has every key already: no dict grows key by key (1.4x quicker at
     # 4096 environments than dict(zip(keys, row)) per row).
-    rows = [_ROW_TEMPLATE.copy() for _ in range(n)]
-    for k in INFO_KEYS:
+    template = _ROW_TEMPLATE if tuple(keys) == tuple(INFO_KEYS) else dict.fromkeys(keys)
+    rows = [template.copy() for _ in range(n)]
+    for k in keys:
         column = list(info[k].copy()) if k in PER_ROW else info[k].tolist()
         for row, value in zip(rows, column):
             row[k] = value

@@ -36,6 +36,22 @@ _VECTOR_ENVS: dict[str, tuple[type, dict[str, Any]]] = {
 }
 
 
+def _check_info_keys(info_keys: Any) -> tuple[str, ...]:
+    """``info_keys`` as a tuple of the environment's info key names; OptionError otherwise."""
+    if isinstance(info_keys, str):
+        if info_keys != "all":
+            raise OptionError(f"info_keys must be 'all' or a sequence of info key names, got {info_keys!r}")
+        return tuple(_common.INFO_KEYS)
+    try:
+        keys = tuple(info_keys)
+    except TypeError:
+        raise OptionError(f"info_keys must be 'all' or a sequence of info key names, got {info_keys!r}") from None
+    unknown = [k for k in keys if k not in _common.INFO_KEYS]
+    if unknown:
+        raise OptionError(f"unknown info keys {unknown}: the keys are {', '.join(_common.INFO_KEYS)}")
+    return keys
+
+
 class VBSVecEnv(VecEnv):
     """An SB3 ``VecEnv`` of ``num_envs`` environments stepped together by the Rust core.
 
@@ -44,6 +60,12 @@ class VBSVecEnv(VecEnv):
         env_id: ``"VBSHover-v1"`` (default), ``"VBSBuoy-v1"`` or ``"VBSBuoySea-v1"``.
         success_tolerance: ``infos[i]["is_success"]`` at an episode's end is True when the
             episode was not terminated and ended within this distance (m) of its target.
+        info_keys: which of the environment's info keys (``vbs_gym._core.INFO_KEYS``) each
+            ``infos[i]`` holds besides what SB3 reads: ``()`` (the default: none, so the step
+            builds only ``TimeLimit.truncated`` per environment, and at an episode's end
+            ``terminal_observation`` and ``is_success``; SB3's ``VecMonitor`` adds the episode
+            statistics), a sequence of key names, or ``"all"``. The observations, rewards and
+            dones do not depend on it.
         **env_kwargs: the environments' keyword arguments (``params``, ``target_depth``,
             ``sensor_noise``, ``obs_mode``, ``reward_weights``, ``render_mode``,
             ``max_episode_steps``, ``on_non_finite``, ``threads``; ``sea`` for the buoy).
@@ -65,7 +87,13 @@ class VBSVecEnv(VecEnv):
     """
 
     def __init__(
-        self, num_envs: int = 1, env_id: str = "VBSHover-v1", *, success_tolerance: float = 1.0, **env_kwargs: Any
+        self,
+        num_envs: int = 1,
+        env_id: str = "VBSHover-v1",
+        *,
+        success_tolerance: float = 1.0,
+        info_keys: Sequence[str] | str = (),
+        **env_kwargs: Any,
     ):
         if env_id not in _VECTOR_ENVS:
             raise OptionError(f"env_id must be one of {sorted(_VECTOR_ENVS)}, got {env_id!r}")
@@ -78,6 +106,7 @@ class VBSVecEnv(VecEnv):
         if not tol >= 0.0:
             raise OptionError(f"success_tolerance must be a non-negative number (m), got {success_tolerance!r}")
         self.success_tolerance = tol
+        self.info_keys = _check_info_keys(info_keys)
         cls, registered = _VECTOR_ENVS[env_id]
         self.venv = cls(num_envs, autoreset_mode=AutoresetMode.DISABLED, **{**registered, **env_kwargs})
         self.env_id = env_id
@@ -87,12 +116,18 @@ class VBSVecEnv(VecEnv):
 
     # -- VecEnv API ------------------------------------------------------------------------------
 
+    def _rows(self, info: dict[str, np.ndarray]) -> list[dict[str, Any]]:
+        """One info dict per environment with the requested ``info_keys`` (none by default)."""
+        if not self.info_keys:
+            return [{} for _ in range(self.num_envs)]
+        return _common.info_rows(info, self.info_keys)
+
     def reset(self) -> np.ndarray:
         seeds = self._seeds if any(s is not None for s in self._seeds) else None
         targets = [check_options("VBSVecEnv reset", o).get("target_depth") for o in self._options]
         options = {"target_depth": targets} if any(x is not None for x in targets) else None
         obs, info = self.venv.reset(seed=seeds, options=options)
-        self.reset_infos = _common.info_rows(info)
+        self.reset_infos = self._rows(info)
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -105,7 +140,7 @@ class VBSVecEnv(VecEnv):
         self._actions = None
         obs, reward, terminated, truncated, info = self.venv.step(actions)
         dones = terminated | truncated
-        infos = _common.info_rows(info)
+        infos = self._rows(info)
         for row, time_limit in zip(infos, (truncated & ~terminated).tolist()):
             row["TimeLimit.truncated"] = time_limit
         if dones.any():
@@ -120,8 +155,9 @@ class VBSVecEnv(VecEnv):
                 infos[i]["terminal_observation"] = obs[i].copy()
             r_obs, r_info = self.venv.reset(options={"reset_mask": dones})
             obs[dones] = r_obs[dones]
-            for i in np.flatnonzero(dones):
-                self.reset_infos[i] = _common.info_row(r_info, i)
+            if self.info_keys:
+                for i in np.flatnonzero(dones):
+                    self.reset_infos[i] = _common.info_row(r_info, i, self.info_keys)
         return obs, reward.astype(np.float32), dones, infos
 
     def close(self) -> None:
