@@ -379,8 +379,10 @@ class VBSHoverEnv(_VBSEnv):
     | 11-12 | the command in effect: the last action, clipped (smoothed with ``action.command_weight`` < 1); 0 after a reset | 1 |
     | 13  | depth-error integral, m s (while abs(e) < 3 m)| 100 m s (clamped)    |
 
-    With ``preference="simplex"`` three entries follow (14-16): the episode's objective
-    weights over their sum, ``Box(-1, 1, (17,))``.
+    With ``preference="simplex"`` or ``"depth_energy"`` three entries follow (14-16): the
+    episode's objective weights over their sum, ``Box(-1, 1, (17,))``. With
+    ``obs_estimate=True`` six more: the tuned LQG's Kalman estimate. With ``obs_history=k``
+    the row is the last k such rows, oldest first.
 
     With ``obs_mode="sensors"`` (default) these are sensor readings; with ``"state"`` the
     true values. Entries 0-8 are the measured quantities on their dive scales; 9-13 are there
@@ -416,7 +418,7 @@ class VBSHoverEnv(_VBSEnv):
     the valves set for neither direction. The target depth is fixed or drawn per episode, or
     given by the reset: ``reset(options={"target_depth": 30.0})`` starts an episode to 30 m
     (goal-conditioned; the episode's other random draws are those of the same seed). It must
-    be finite and within [0, ``episode.crush_depth``]. With ``preference="simplex"``,
+    be finite and within [0, ``episode.crush_depth``]. With a preference-conditioned ``preference``,
     ``reset(options={"weights": [1, 2, 0]})`` sets the episode's objective weights. Other
     option keys are refused by name.
 
