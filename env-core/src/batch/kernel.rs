@@ -79,8 +79,8 @@ impl<'p, D: Dynamics> Kernel<'p, D> {
         let setpoints = match a.mode {
             ActionMode::Flow => return (action, action),
             ActionMode::Residual => {
-                // Validated: the residual mode has an estimator.
-                let Some(e) = &self.params.estimator else {
+                // Validated: the residual mode has an estimator (and so the kernel runs it).
+                let Some(e) = self.estimator else {
                     return ([0.0; 2], action);
                 };
                 let lqg = e.command(&lane.estimate(), self.pump.max_flow);
