@@ -133,6 +133,45 @@ pub fn blocks_for(n: usize) -> usize {
     n.div_ceil(BLOCK)
 }
 
+/// A getter and a setter of several lane fields as one array, from one list of the fields.
+macro_rules! lane_group {
+    ($(#[$m:meta])* $get:ident, $set:ident, [$($field:ident),+ $(,)?]) => {
+        impl Lane {
+            $(#[$m])*
+            #[inline(always)]
+            pub fn $get(&self) -> [f64; [$(stringify!($field)),+].len()] {
+                [$(self.$field),+]
+            }
+
+            #[inline(always)]
+            pub fn $set(&mut self, x: &[f64; [$(stringify!($field)),+].len()]) {
+                [$(self.$field),+] = *x;
+            }
+        }
+    };
+}
+
+lane_group!(
+    /// The Kalman estimate [w, q, theta, z - target, m1, m2] (deviations from hover).
+    estimate,
+    set_estimate,
+    [
+        estimate_heave_velocity,
+        estimate_pitch_rate,
+        estimate_pitch,
+        estimate_depth_error,
+        estimate_ballast1,
+        estimate_ballast2,
+    ]
+);
+
+lane_group!(
+    /// The episode's objective weights, in `crate::objectives::NAMES` order.
+    weights,
+    set_weights,
+    [weight_arrival_time, weight_hover_error, weight_energy]
+);
+
 /// The lane's physical views: plant state and pumps in the model's types.
 impl Lane {
     /// The plant state [w, q, theta, z, m1, m2].
@@ -177,42 +216,6 @@ impl Lane {
                 switch_to: self.switch_to2,
             },
         ]
-    }
-
-    /// The Kalman estimate [w, q, theta, z - target, m1, m2] (deviations from hover).
-    #[inline(always)]
-    pub fn estimate(&self) -> [f64; 6] {
-        [
-            self.estimate_heave_velocity,
-            self.estimate_pitch_rate,
-            self.estimate_pitch,
-            self.estimate_depth_error,
-            self.estimate_ballast1,
-            self.estimate_ballast2,
-        ]
-    }
-
-    #[inline(always)]
-    pub fn set_estimate(&mut self, x: &[f64; 6]) {
-        [
-            self.estimate_heave_velocity,
-            self.estimate_pitch_rate,
-            self.estimate_pitch,
-            self.estimate_depth_error,
-            self.estimate_ballast1,
-            self.estimate_ballast2,
-        ] = *x;
-    }
-
-    /// The episode's objective weights.
-    #[inline(always)]
-    pub fn weights(&self) -> [f64; crate::objectives::COUNT] {
-        [self.weight_arrival_time, self.weight_hover_error, self.weight_energy]
-    }
-
-    #[inline(always)]
-    pub fn set_weights(&mut self, w: &[f64; crate::objectives::COUNT]) {
-        [self.weight_arrival_time, self.weight_hover_error, self.weight_energy] = *w;
     }
 
     #[inline(always)]
