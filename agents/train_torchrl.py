@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Train PPO with torchrl on VBSHover-v1: GymWrapper over the native vector env.
 
-    python agents/train_torchrl.py --config agents/configs/torchrl_ppo.yaml --out runs/torchrl --seed 0
+    python agents/train_torchrl.py --out runs/torchrl --seed 0      # vbs-gym train --backend torchrl
 
 The implementation is :mod:`vbs_gym.tools.train_torchrl` (torchrl's ``Collector``, ``GAE``,
 ``ClipPPOLoss`` over ``GymWrapper(gym.make_vec("VBSHover-v1", ...))``). Writes OUT/policy.pt

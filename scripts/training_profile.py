@@ -54,7 +54,7 @@ def sb3_run(rollouts: int, step: float) -> dict:
     from vbs_gym.sb3 import VBSVecEnv
     from vbs_gym.tools import train as sb3_train
 
-    cfg = sb3_train.load_config(sb3_train.default_config("ppo_lqr_gains"))
+    cfg = sb3_train.load_config(sb3_train.default_config("ppo_mlp_estimate"))
     cfg["env_kwargs"] = {**(cfg.get("env_kwargs") or {}), **physics(step)}
     steps = rollouts * int(cfg["n_envs"]) * int(cfg["n_steps"])
     TIMES.clear()
@@ -71,7 +71,7 @@ def sb3_run(rollouts: int, step: float) -> dict:
     finally:
         for u in undo:
             u()
-    return split("SB3 PPO (ppo_lqr_gains.yaml)", step, steps, wall, dict(TIMES))
+    return split("SB3 PPO (ppo_mlp_estimate.yaml)", step, steps, wall, dict(TIMES))
 
 
 def torchrl_run(rollouts: int, step: float) -> dict:
@@ -82,10 +82,11 @@ def torchrl_run(rollouts: int, step: float) -> dict:
 
     from vbs_gym.tools.train import default_config
 
-    with open(default_config("torchrl_ppo")) as f:
+    with open(default_config("torchrl_ppo_mlp")) as f:
         cfg = yaml.safe_load(f)
     hp = cfg["VBSHover-v1"]
     hp["env_kwargs"] = {**(hp.get("env_kwargs") or {}), **physics(step)}
+    cfg.get("vbs-gym", {}).pop("eval_freq", None)
     hp["eval_freq"] = 0
     steps = rollouts * int(float(hp["frames_per_batch"]))
     TIMES.clear()
@@ -109,7 +110,7 @@ def torchrl_run(rollouts: int, step: float) -> dict:
     times = dict(TIMES)
     # The update is everything of the loop that is not the rollout (GAE, buffer, loss, optimiser).
     times["update"] = max(0.0, wall - times.get("rollout", 0.0))
-    return split("torchrl PPO (torchrl_ppo.yaml)", step, steps, wall, times)
+    return split("torchrl PPO (torchrl_ppo_mlp.yaml)", step, steps, wall, times)
 
 
 def split(name: str, step: float, steps: int, wall: float, t: dict) -> dict:

@@ -33,9 +33,11 @@ def test_configs_have_one_home_in_the_package():
     from vbs_gym.tools.train import CONFIG_DIR, default_config
 
     names = sorted(p.name for p in CONFIG_DIR.glob("*.yaml"))
-    assert {"ppo.yaml", "sac.yaml", "torchrl_ppo.yaml", "ppo_lqr_gains.yaml"} <= set(names)
+    assert {"ppo_mlp_estimate.yaml", "sac_mlp.yaml", "torchrl_ppo_mlp.yaml", "ppo_lqg_residual.yaml"} <= set(names)
     assert (AGENTS / "configs").resolve() == CONFIG_DIR.resolve()
-    assert Path(default_config("sac")) == CONFIG_DIR / "sac.yaml"
+    # Without --config, each algorithm's recommended config.
+    assert Path(default_config("sac")) == CONFIG_DIR / "sac_mlp.yaml"
+    assert Path(default_config("ppo")) == CONFIG_DIR / "ppo_mlp_estimate.yaml"
 
 
 def test_train_ppo_cli(tmp_path):
@@ -52,7 +54,7 @@ def test_train_ppo_cli(tmp_path):
     from stable_baselines3 import PPO
 
     model = PPO.load(out / "model.zip", device="cpu")
-    a, _ = model.predict(np.zeros((3, 14), dtype=np.float32), deterministic=True)
+    a, _ = model.predict(np.zeros((3, *model.observation_space.shape), dtype=np.float32), deterministic=True)
     assert a.shape == (3, 2)
     assert (out / "vecnormalize.pkl").exists()
     assert (out / "best" / "model.zip").exists()
@@ -61,7 +63,7 @@ def test_train_ppo_cli(tmp_path):
     assert lines and "nominal/energy_wh" in lines[-1]
     run = json.loads((out / "run.json").read_text())
     assert run["seed"] == 3 and run["timesteps"] >= 2048 and run["algo"] == "ppo"
-    assert Path(run["config"]).name == "ppo.yaml" and Path(run["config"]).is_file()
+    assert Path(run["config"]).name == "ppo_mlp_estimate.yaml" and Path(run["config"]).is_file()
     assert list((out / "tb").rglob("events.out.tfevents.*"))
 
 
@@ -70,7 +72,7 @@ def test_train_sac_script(tmp_path):
     model loads."""
     out = tmp_path / "sac"
     _run([
-        sys.executable, str(AGENTS / "train_sb3.py"), "--algo", "sac", "--config", str(AGENTS / "configs" / "sac.yaml"),
+        sys.executable, str(AGENTS / "train_sb3.py"), "--algo", "sac", "--config", "sac_mlp",
         "--timesteps", "2000", "--n-envs", "8", "--out", str(out), "--no-progress", "-v", "0", "--eval-freq", "0",
         "--no-tensorboard", "--hyperparams", "learning_starts:400", "batch_size:64", "buffer_size:10000",
     ])
@@ -83,7 +85,6 @@ def test_train_sac_script(tmp_path):
 
 
 @pytest.mark.parametrize("config,env_kwargs", [
-    ("torchrl_ppo.yaml", None),
     # The recommended plain-MLP config (docs/agents.md): the module keeps its action mode, and
     # the evaluation callback writes the curve.
     ("torchrl_ppo_mlp.yaml", {"action_mode": "heave_trim", "setpoint_exponent": 3}),
@@ -98,8 +99,7 @@ def test_train_torchrl_script(tmp_path, config, env_kwargs):
     # The config as shipped, but with two collections of 2048 frames, so that two evaluations
     # fall inside the run.
     hp = yaml.safe_load((AGENTS / "configs" / config).read_text())
-    for section in hp.values():
-        section.update(frames_per_batch=2048, minibatch_size=512)
+    hp["VBSHover-v1"].update(frames_per_batch=2048, minibatch_size=512)
     (tmp_path / config).write_text(yaml.safe_dump(hp))
     _run([
         sys.executable, str(AGENTS / "train_torchrl.py"), "--config", str(tmp_path / config),

@@ -271,7 +271,7 @@ def test_vbsvecenv_indices_autoreset_mode_and_ids():
     assert len(states) == 1 and states[0].shape == (6,)
     new = np.array([0.0, 0.0, 0.0, 5.0, 0.0, 0.0])
     venv.env_method("set_state", new, indices=[1])
-    assert venv.venv.state(1)[3] == 5.0 and venv.venv.state(0)[3] != 5.0
+    assert venv.venv.state[1][3] == 5.0 and venv.venv.state[0][3] != 5.0
     with pytest.raises(OptionError, match="whole batch"):
         venv.set_attr("threads", 2, indices=[0])
     venv.set_attr("threads", 2, indices=[0, 1, 2])

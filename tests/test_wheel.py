@@ -56,7 +56,7 @@ def test_wheel_is_abi3_and_ships_what_the_tools_need(wheel):
     assert f"-{vbs_gym.__version__}-cp310-abi3-" in wheel.name, wheel.name
     names = set(zipfile.ZipFile(wheel).namelist())
     assert any(n.startswith("vbs_gym/_core.") and n.endswith((".so", ".pyd")) for n in names), sorted(names)
-    for path in ("vbs_gym/py.typed", "vbs_gym/_core.pyi", "vbs_gym/tools/configs/ppo.yaml", "vbs_gym/tools/configs/sac.yaml"):
+    for path in ("vbs_gym/py.typed", "vbs_gym/_core.pyi", "vbs_gym/tools/configs/ppo_mlp_estimate.yaml", "vbs_gym/tools/configs/sac_mlp.yaml"):
         assert path in names, path
 
 

@@ -8,7 +8,7 @@
 //! ├── ShapeError(VBSGymError, ValueError)          wrong shape or length of an input
 //! ├── OptionError(VBSGymError, ValueError)         bad call option (threads, mask, seed, state...)
 //! ├── SnapshotError(VBSGymError, ValueError)       a pickled state that cannot be restored
-//! ├── ResetNeeded(VBSGymError, RuntimeError)       stepping an environment that must be reset
+//! ├── ResetNeeded(VBSGymError, gymnasium.error.ResetNeeded, RuntimeError) stepping an environment that must be reset
 //! ├── NonFinitePhysicsError(VBSGymError, RuntimeError) the physics went non-finite (on_non_finite="raise")
 //! ├── ConcurrentUseError(VBSGymError, RuntimeError) one environment used from two threads at once
 //! ├── DTypeError(VBSGymError, TypeError)           wrong dtype (int, bool, object, complex...)
@@ -142,9 +142,13 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     for (kind, name, doc) in DOCS {
         let bases = match kind {
             Kind::Root => PyTuple::new(py, [py.get_type::<PyException>()])?,
-            Kind::Reset | Kind::NonFinite | Kind::Busy => {
-                PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?
-            }
+            // Gymnasium's own ResetNeeded too, so that one `except` catches a step before
+            // reset whichever layer (the env or a Gymnasium wrapper) saw it first.
+            Kind::Reset => match py.import("gymnasium.error").and_then(|m| m.getattr("ResetNeeded")) {
+                Ok(gym) => PyTuple::new(py, [root(py)?.into_any(), gym, py.get_type::<PyRuntimeError>().into_any()])?,
+                Err(_) => PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?,
+            },
+            Kind::NonFinite | Kind::Busy => PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?,
             Kind::DType | Kind::Argument => PyTuple::new(py, [root(py)?, py.get_type::<PyTypeError>()])?,
             _ => PyTuple::new(py, [root(py)?, py.get_type::<PyValueError>()])?,
         };

@@ -139,7 +139,9 @@ def _register_envs() -> None:
     ]
     for spec in specs:
         if spec["id"] not in _registry:
-            _register(max_episode_steps=None, **spec)
+            # Our envs raise vbs_gym.ResetNeeded (a Gymnasium ResetNeeded too) themselves on a
+            # step or render before reset, so Gymnasium's OrderEnforcing wrapper is not added.
+            _register(max_episode_steps=None, order_enforce=False, **spec)
 
 
 _register_envs()

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from . import _core
+from . import _config, _core
 from ._config import EnvConfig
 
 #: Keys of every step's (and reset's) info, in this order (the core's list).
@@ -51,6 +51,9 @@ def spaces_for(config: EnvConfig) -> tuple[spaces.Box, spaces.Box]:
     """(observation space, action space) of one environment."""
     dim = len(config.obs_names)
     obs = spaces.Box(low=-1.0, high=1.0, shape=(dim,), dtype=np.float32)
+    # What a policy trained on these observations depends on, carried by the space into every
+    # model that pickles it (SB3's model.save): see _config.policy_keywords.
+    obs.vbs_env_kwargs = _config.policy_keywords(config)  # type: ignore[attr-defined]
     act = spaces.Box(low=-1.0, high=1.0, shape=(config.tanks,), dtype=np.float32)
     return obs, act
 

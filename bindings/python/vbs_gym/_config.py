@@ -384,6 +384,22 @@ def resolve(env_name: str, vehicle: str, **options: Unpack[BuoyOptions]) -> EnvC
     )
 
 
+def policy_keywords(config: EnvConfig) -> dict[str, Any]:
+    """What a policy trained on this environment depends on, as environment keywords: the
+    observation and action sections of the parameters (the observation's entries and scales,
+    the action's mode and map), the preference draw and the observation history, each written
+    out whole (defaults too), so that an evaluation rebuilds exactly the environment the policy
+    acted in. The envs attach it to their observation space as ``vbs_env_kwargs``, which SB3's
+    ``model.save`` pickles with the space: a plain ``model.save`` then carries it too
+    (:func:`vbs_gym.sb3.load` and :func:`vbs_gym.evaluate` read it)."""
+    p = config.params
+    return {
+        "params": {"observation": copy.deepcopy(p["observation"]), "action": copy.deepcopy(p["action"])},
+        "preference": p["reward"]["preference"],
+        "obs_history": int(config.obs_history),
+    }
+
+
 def _add_estimator(over: dict, base: str) -> None:
     """Fill in ``estimator``, the tuned LQG's design on these parameters, when the residual
     action mode or the estimate observation needs it and the parameters do not give one (a

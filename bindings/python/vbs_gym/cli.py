@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import os
 import sys
 from collections.abc import Sequence
 
-from .tools import bench, reproduce, soak, train
+from .tools import bench, reproduce, selftest, soak, train
 from .tools import eval as eval_
 from .tools import front as front_
 from .tools import selection
@@ -27,6 +28,7 @@ COMMANDS = {
     "bench": bench,
     "soak": soak,
     "train": train,
+    "selftest": selftest,
 }
 
 
@@ -60,22 +62,42 @@ def requirements(args: argparse.Namespace) -> list[tuple[str, str, str]]:
         if any(p.split("@")[0].endswith(".zip") for p in policies):
             need.append((f"vbs-gym {cmd} --policy MODEL.zip", "stable_baselines3", "sb3"))
         if any(p.endswith((".pt", ".pth")) for p in policies):
-            need.append((f"vbs-gym {cmd} --policy MODULE.pt", "torch", "sb3"))
+            need.append((f"vbs-gym {cmd} --policy MODULE.pt", "torch", "torchrl"))
         if "mpc" in policies:
             need.append((f"vbs-gym {cmd} --policy mpc", "osqp", "mpc"))
     elif cmd == "reproduce":
         need.append(("vbs-gym reproduce", "matplotlib", "plots"))
     elif cmd == "train":
-        need += [("vbs-gym train", m, "sb3") for m in ("stable_baselines3", "yaml")]
-        if getattr(args, "tensorboard", False):
-            need.append(("vbs-gym train (TensorBoard logs; --no-tensorboard to go without)", "tensorboard", "sb3"))
-        if getattr(args, "progress", None):
-            need += [("vbs-gym train --progress", m, "sb3") for m in ("tqdm", "rich")]
+        backend = _train_backend(args)
+        if backend == "torchrl":
+            need += [("vbs-gym train --backend torchrl", m, "torchrl") for m in ("torch", "torchrl", "tensordict", "yaml")]
+        elif backend in ("sb3", "sbx") and not getattr(args, "list_configs", False):
+            need += [("vbs-gym train", m, "sb3") for m in ("stable_baselines3", "yaml")]
+            if backend == "sbx":
+                need += [("vbs-gym train --backend sbx", m, "sbx") for m in ("sbx", "jax", "flax")]
+            if getattr(args, "tensorboard", False):
+                need.append(("vbs-gym train (TensorBoard logs; --no-tensorboard to go without)", "tensorboard", "sb3"))
+            if getattr(args, "progress", None):
+                need += [("vbs-gym train --progress", m, "sb3") for m in ("tqdm", "rich")]
     elif cmd == "bench":
         kinds = getattr(args, "kinds", None)
         if kinds is None or "sb3" in kinds:
             need.append(("vbs-gym bench (the sb3 kind)", "stable_baselines3", "sb3"))
     return need
+
+
+def _train_backend(args: argparse.Namespace) -> str:
+    """The backend a ``vbs-gym train`` command line will use (its errors come later, in one line)."""
+    if getattr(args, "backend", None):
+        return str(args.backend)
+    if getattr(args, "config", None):
+        try:
+            from .tools import config_files
+
+            return config_files.info(config_files.find(args.config)).backend
+        except Exception:  # noqa: BLE001 - the run says what is wrong with the config
+            return "sb3"
+    return "sb3"
 
 
 def missing(args: argparse.Namespace) -> str | None:
@@ -100,9 +122,31 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except VBSGymError as e:
-        print(f"vbs-gym {args.command}: error: {e}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print(f"vbs-gym {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except (VBSGymError, OSError, ImportError) as e:
+        # What the user can fix (a bad option or file, a missing extra): one line, exit code 2.
+        print(f"vbs-gym {args.command}: error: {_one_line(e)}", file=sys.stderr)
         return 2
+    except Exception as e:  # noqa: BLE001 - never a raw traceback, unless asked for
+        if os.environ.get("VBS_GYM_TRACEBACK"):
+            raise
+        print(
+            f"vbs-gym {args.command}: unexpected error: {type(e).__name__}: {_one_line(e)} "
+            "(VBS_GYM_TRACEBACK=1 shows the traceback; please report it)",
+            file=sys.stderr,
+        )
+        return 1
+
+
+def _one_line(e: BaseException) -> str:
+    """An exception's message on one line (an OSError's with its file name)."""
+    if isinstance(e, OSError) and e.strerror:
+        text = f"{e.strerror}: {e.filename!r}" if e.filename else e.strerror
+    else:
+        text = str(e) or type(e).__name__
+    return " ".join(text.split())
 
 
 if __name__ == "__main__":  # pragma: no cover

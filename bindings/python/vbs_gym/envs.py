@@ -94,7 +94,8 @@ _ERRORS = """\
       [0, ``episode.crush_depth``], a ``reset_mask`` that selects no environment, a seed
       outside [0, 2**64), a bad ``render_mode``, ``autoreset_mode``, ``num_envs``,
       ``threads``, ``copy`` or ``on_non_finite``.
-    * :class:`vbs_gym.ResetNeeded` (``RuntimeError``): ``step()`` before ``reset()``, or
+    * :class:`vbs_gym.ResetNeeded` (``RuntimeError``, and Gymnasium's ``ResetNeeded``):
+      ``step()`` or ``render()`` before ``reset()``, or
       stepping a finished environment with ``autoreset_mode="disabled"``.
     * :class:`vbs_gym.NonFinitePhysicsError` (``RuntimeError``), only with
       ``on_non_finite="raise"``: the physics went non-finite in the step (raised after the

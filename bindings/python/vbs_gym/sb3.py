@@ -16,6 +16,7 @@ the other SB3 wrappers.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -189,7 +190,7 @@ class VBSVecEnv(VecEnv):
             depths = self.venv.target_depths
             return [float(depths[i]) for i in idx]
         if attr_name == "state":
-            return [self.venv.state(int(i)) for i in idx]
+            return [self.venv._core.state(int(i)) for i in idx]
         value = getattr(self.venv, attr_name)
         return [value for _ in idx]
 
@@ -199,7 +200,7 @@ class VBSVecEnv(VecEnv):
 
     def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs) -> list[Any]:
         if method_name == "state":
-            return [self.venv.state(int(i)) for i in self._get_indices(indices)]
+            return [self.venv._core.state(int(i)) for i in self._get_indices(indices)]
         if method_name == "set_state":
             out = []
             for i in self._get_indices(indices):
@@ -213,3 +214,66 @@ class VBSVecEnv(VecEnv):
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]
+
+
+def load(
+    path: str | os.PathLike,
+    num_envs: int = 1,
+    *,
+    vecnormalize: str | os.PathLike | None = None,
+    monitor: bool = True,
+    **env_kwargs: Any,
+) -> tuple[Any, VecEnv]:
+    """A policy file and the environments it was trained on: ``(model, env)``.
+
+        model, env = vbs_gym.sb3.load("agents/policies/ppo_mlp_estimate.zip")
+        mean_return, std = evaluate_policy(model, env, n_eval_episodes=8)
+
+    ``model`` is the SB3 model (the algorithm read from the file: PPO, SAC, TD3, A2C, DDPG) on
+    the CPU. ``env`` is a :class:`VBSVecEnv` of ``num_envs`` environments built with the keywords
+    the file records (the trainer's ``vbs_env_kwargs``, or those the observation space of any
+    model trained on a vbs_gym env carries, so a plain ``model.save`` works too), under
+    ``env_kwargs`` (the file's win where they meet, since the policy's actions and observations
+    mean what they meant in training; its ``params`` sections are laid over yours), in a
+    ``VecMonitor`` (``monitor=True``, for ``evaluate_policy``'s episode statistics), in a
+    ``VecNormalize`` with the training's statistics (``training=False``, rewards not normalised)
+    when there are any: ``vecnormalize``, or else the file beside the model that
+    :func:`vbs_gym.evaluation.policies.find_vecnormalize` finds (``<stem>_vecnormalize.pkl``, a
+    run's ``vecnormalize.pkl``). A file that records no keywords gives the defaults, with a
+    warning that says so.
+    """
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from .evaluation.policies import (
+        _warn_unrecorded,
+        _with_env_kwargs,
+        find_vecnormalize,
+        load_sb3_model,
+        load_vecnormalize_stats,
+        policy_kwargs_over,
+        sb3_env_kwargs,
+    )
+
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise OptionError(f"no such SB3 model file: {path!r}")
+    recorded = sb3_env_kwargs(path)
+    if recorded is None:
+        _warn_unrecorded(path)
+        recorded = {}
+    _with_env_kwargs(lambda envs: None, recorded)  # validates the recorded keywords
+    stats_path = os.fspath(vecnormalize) if vecnormalize is not None else find_vecnormalize(path)
+    if stats_path is not None:
+        load_vecnormalize_stats(stats_path)  # a clear error for a bad file, before building
+    model = load_sb3_model(path)
+    kwargs = policy_kwargs_over(dict(env_kwargs), recorded)
+    if isinstance(kwargs.get("target_depth"), list):
+        kwargs["target_depth"] = tuple(kwargs["target_depth"])
+    env: VecEnv = VBSVecEnv(int(num_envs), **kwargs)
+    if monitor:
+        env = VecMonitor(env)
+    if stats_path is not None:
+        env = VecNormalize.load(stats_path, env)
+        env.training = False
+        env.norm_reward = False
+    return model, env

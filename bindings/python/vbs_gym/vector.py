@@ -8,6 +8,7 @@ the same seeds and actions, bit for bit.
 
 from __future__ import annotations
 
+import warnings
 from typing import TYPE_CHECKING, Any, TypedDict
 
 import gymnasium as gym
@@ -106,6 +107,23 @@ def _autoreset_mode(mode: Any) -> AutoresetMode:
     raise OptionError(
         f"autoreset_mode must be an AutoresetMode or one of 'next_step', 'same_step', 'disabled', got {mode!r}"
     )
+
+
+class _States(np.ndarray):
+    """The batch's states (:attr:`_VBSVectorEnv.state`); calling it with an environment index
+    is the deprecated spelling of ``state[i]`` (the vector env's ``state`` was a method)."""
+
+    _core: Any = None
+
+    def __call__(self, i: int) -> np.ndarray:
+        warnings.warn(
+            "VectorEnv.state(i) is deprecated: state is a property, as on the single env; use state[i]",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        if self._core is None:
+            raise OptionError("this array is not a vector env's state")
+        return self._core.state(int(i))
 
 
 class _VBSVectorEnv(gym.vector.VectorEnv):
@@ -469,8 +487,15 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
     def target_depths(self) -> np.ndarray:
         return self._core.target_depths()
 
-    def state(self, i: int) -> np.ndarray:
-        return self._core.state(i)
+    @property
+    def state(self) -> np.ndarray:
+        """The true plant states, one row [w, q, theta, z, m1, m2] per environment (m1 only,
+        padded with 0, for the buoy): the single env's ``state``, batched. Row ``i`` is
+        ``state[i]``; the old spelling ``state(i)`` still works, with a DeprecationWarning."""
+        rows = np.stack([self._core.state(i) for i in range(self.num_envs)])
+        out = rows.view(_States)
+        out._core = self._core
+        return out
 
     def __getstate__(self):
         d = self.__dict__.copy()

@@ -104,8 +104,16 @@ class BatchPolicy:
         self._reset = reset
 
     def act(self, obs: np.ndarray) -> np.ndarray:
-        a = np.asarray(self._act(obs), dtype=np.float64)
-        return a.reshape(obs.shape[0], -1)
+        try:
+            a = np.asarray(self._act(obs), dtype=np.float64)
+            return a.reshape(obs.shape[0], -1)
+        except (TypeError, ValueError) as e:
+            # A policy that is not one (a wrong signature, a non-numeric or misshapen result):
+            # say which, in one line, with the cause chained.
+            raise OptionError(
+                f"the policy {self.name!r} failed on a batch of observations of shape {obs.shape} "
+                f"(it must return one action row per observation row): {type(e).__name__}: {e}"
+            ) from e
 
     def reset(self, mask: np.ndarray) -> None:
         if self._reset is not None and mask.any():
@@ -157,51 +165,141 @@ def _prefix(obs: np.ndarray, n: int) -> np.ndarray:
     return obs[:, :n]
 
 
-def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], BatchPolicy]:
-    import pickle
+def _zip_data(path: str) -> dict[str, Any]:
+    """The JSON ``data`` of an SB3 zip (empty when it has none)."""
     import zipfile
 
-    env_kwargs = None
     try:
         with zipfile.ZipFile(path) as z:
-            env_kwargs = json.loads(z.read("data").decode()).get("vbs_env_kwargs")
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
-        pass
+            data = json.loads(z.read("data").decode())
+    except (KeyError, ValueError, zipfile.BadZipFile) as e:
+        raise OptionError(f"{path!r} is not a Stable-Baselines3 model file (a zip with its 'data'): {e}") from None
+    except OSError as e:
+        raise OptionError(f"cannot read the policy file {path!r}: {e.strerror or e}") from None
+    return data if isinstance(data, dict) else {}
 
-    def load_model():
-        import stable_baselines3 as sb3
 
-        hint = None
+def sb3_env_kwargs(path: str) -> dict[str, Any] | None:
+    """The environment keywords an SB3 model file records: the trainer's ``vbs_env_kwargs``, or
+    else those its observation space carries (any model trained on a vbs_gym env, saved with a
+    plain ``model.save``); None when it records none (a model from before, or from another
+    environment)."""
+    data = _zip_data(path)
+    if isinstance(data.get("vbs_env_kwargs"), dict):
+        return dict(data["vbs_env_kwargs"])
+    space = data.get("observation_space")
+    if isinstance(space, dict) and ":serialized:" in space:
+        import base64
+
+        import cloudpickle
+
         try:
-            with zipfile.ZipFile(path) as z:
-                data = json.loads(z.read("data").decode())
-            hint = json.dumps(data.get("policy_class", ""))
-        except (OSError, KeyError, ValueError, zipfile.BadZipFile):
-            pass
-        algos = [sb3.PPO, sb3.SAC, sb3.TD3, sb3.A2C, sb3.DDPG]
-        if hint:
-            # The policy class path names the algorithm's module (e.g. sac.policies).
-            algos.sort(key=lambda c: c.__name__.lower() not in hint.lower())
-        errors = []
-        for algo in algos:
-            try:
-                with warnings.catch_warnings():
-                    # SB3 2.x warns on loading any model trained with n-step returns (its saved
-                    # replay_buffer_class and n_steps meet again in the constructor); the buffer
-                    # is not used for acting.
-                    warnings.filterwarnings("ignore", message=r"`n_steps=\d+` is ignored because a custom")
-                    return algo.load(path, device="cpu")
-            except Exception as e:  # noqa: BLE001 - try the next algorithm
-                errors.append(f"{algo.__name__}: {e}")
-        raise OptionError(f"cannot load {path!r} as a Stable-Baselines3 model ({'; '.join(errors)})")
+            obj = cloudpickle.loads(base64.b64decode(space[":serialized:"].encode()))
+        except Exception:  # noqa: BLE001 - an unreadable space records nothing
+            return None
+        kw = getattr(obj, "vbs_env_kwargs", None)
+        if isinstance(kw, dict):
+            return dict(kw)
+    return None
 
-    stats = None
-    if vecnormalize:
-        with open(vecnormalize, "rb") as f:
+
+def find_vecnormalize(path: str) -> str | None:
+    """The VecNormalize statistics beside a policy file, by the names the trainer, the shipped
+    policies and rl-zoo3 use: ``<stem>_vecnormalize.pkl``, ``vecnormalize.pkl`` in the same
+    folder (a ``vbs-gym train`` run's ``model.zip``), or ``<stem>/vecnormalize.pkl`` (rl-zoo3's
+    ``VBSHover-v1.zip`` beside its ``VBSHover-v1/`` folder). None when there is none."""
+    stem, _ = os.path.splitext(path)
+    candidates = (
+        stem + "_vecnormalize.pkl",
+        os.path.join(os.path.dirname(path) or ".", "vecnormalize.pkl"),
+        os.path.join(stem, "vecnormalize.pkl"),
+    )
+    for candidate in candidates:
+        if os.path.isfile(candidate):
+            return candidate
+    return None
+
+
+def load_vecnormalize_stats(path: str) -> Any:
+    """A pickled ``VecNormalize`` (``VecNormalize.save``), checked; OptionError otherwise."""
+    import pickle
+
+    try:
+        with open(path, "rb") as f:
             stats = pickle.load(f)
+    except FileNotFoundError:
+        raise OptionError(f"no such VecNormalize statistics file: {path!r}") from None
+    except OSError as e:
+        raise OptionError(f"cannot read the VecNormalize statistics {path!r}: {e.strerror or e}") from None
+    except Exception as e:  # noqa: BLE001 - any unpickling failure is a bad file
+        raise OptionError(
+            f"{path!r} is not a VecNormalize statistics file (VecNormalize.save writes one): {type(e).__name__}: {e}"
+        ) from None
+    if not hasattr(stats, "obs_rms"):
+        raise OptionError(f"{path!r} holds a {type(stats).__name__}, not VecNormalize statistics (VecNormalize.save)")
+    return stats
+
+
+def load_sb3_model(path: str) -> Any:
+    """An SB3 model file, with the algorithm its policy class names (PPO, SAC, TD3, A2C, DDPG;
+    sb3-contrib's and SBX's when installed), on the CPU; OptionError when none loads it."""
+    import stable_baselines3 as sb3
+
+    data = _zip_data(path)
+    hint = json.dumps(data.get("policy_class", ""))
+    algos = [sb3.PPO, sb3.SAC, sb3.TD3, sb3.A2C, sb3.DDPG]
+    if "sbx." in hint:
+        # A model of SBX (SB3's JAX port; vbs-gym train --backend sbx): its own classes.
+        try:
+            import sbx
+        except ImportError as e:
+            raise OptionError(f"{path!r} is an SBX model: its evaluation needs sbx-rl: pip install 'vbs-gym[sbx]'") from e
+        algos = [sbx.PPO, sbx.SAC, sbx.CrossQ, sbx.TQC, sbx.TD3, sbx.DDPG]
+    if hint:
+        # The policy class path names the algorithm's module (e.g. sac.policies).
+        algos.sort(key=lambda c: c.__name__.lower() not in hint.lower())
+    errors = []
+    for algo in algos:
+        try:
+            with warnings.catch_warnings():
+                # SB3 2.x warns on loading any model trained with n-step returns (its saved
+                # replay_buffer_class and n_steps meet again in the constructor); the buffer
+                # is not used for acting.
+                warnings.filterwarnings("ignore", message=r"`n_steps=\d+` is ignored because a custom")
+                return algo.load(path, device="cpu")
+        except Exception as e:  # noqa: BLE001 - try the next algorithm
+            errors.append(f"{algo.__name__}: {type(e).__name__}: {e}")
+    raise OptionError(f"cannot load {path!r} as a Stable-Baselines3 model ({'; '.join(errors)})")
+
+
+#: What an evaluation assumes of a policy file that records no environment keywords.
+ASSUMED = "the scenario's own environments (action_mode='flow', the sensors' observation, no estimate or preference)"
+
+
+def _warn_unrecorded(path: str) -> None:
+    warnings.warn(
+        f"{path}: the policy file records no environment keywords (a model trained before vbs-gym recorded them, "
+        f"or on another environment); evaluating it in {ASSUMED}. If it was trained otherwise, its results "
+        "are wrong: retrain, or build the environment yourself",
+        UserWarning,
+        stacklevel=3,
+    )
+
+
+def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], BatchPolicy]:
+    env_kwargs = sb3_env_kwargs(path)
+    if env_kwargs is None:
+        _warn_unrecorded(path)
+    stats_path = vecnormalize or find_vecnormalize(path)
+    stats = load_vecnormalize_stats(stats_path) if stats_path else None
+    if stats is None and _zip_data(path).get("vbs_vecnormalize"):
+        raise OptionError(
+            f"{path!r} was trained on normalised observations and no VecNormalize statistics were found beside it: "
+            f"pass them as {path}@STATS.pkl"
+        )
 
     def make(envs: Any) -> BatchPolicy:
-        model = load_model()
+        model = load_sb3_model(path)
         rms = getattr(stats, "obs_rms", None) if stats is not None and getattr(stats, "norm_obs", True) else None
         n_obs = int(np.prod(model.observation_space.shape))
 
@@ -222,6 +320,21 @@ def _sb3_factory(path: str, vecnormalize: str | None) -> Callable[[Any], BatchPo
 
 
 def _load_torch(path: str) -> Any:
+    """A torch module file, or OptionError saying why it is not one."""
+    try:
+        return _load_torch_module(path)
+    except OptionError:
+        raise
+    except ImportError as e:
+        raise OptionError(f"a torch policy file ({path}) needs torch: pip install 'vbs-gym[torchrl]' ({e})") from e
+    except Exception as e:  # noqa: BLE001 - any failure to unpickle is a bad policy file
+        raise OptionError(
+            f"{path!r} is not a torch policy module (torch.save of a module, or a TorchScript archive): "
+            f"{type(e).__name__}: {e}"
+        ) from None
+
+
+def _load_torch_module(path: str) -> Any:
     import warnings
     import zipfile
 
@@ -243,7 +356,11 @@ def _load_torch(path: str) -> Any:
 
 def _torch_factory(path: str) -> Callable[[Any], BatchPolicy]:
     first = _load_torch(path)
+    if not callable(first):
+        raise OptionError(f"{path!r} holds a {type(first).__name__}, not a torch module that maps observations to actions")
     env_kwargs = getattr(first, "vbs_env_kwargs", None)
+    if env_kwargs is None:
+        _warn_unrecorded(path)
 
     def make(envs: Any) -> BatchPolicy:
         import torch
@@ -271,7 +388,30 @@ def _torch_factory(path: str) -> Callable[[Any], BatchPolicy]:
     return _with_env_kwargs(make, env_kwargs)
 
 
+def _check_signature(fn: Any, name: str) -> None:
+    """OptionError when ``fn`` cannot take the one argument a policy gets (the observations, or
+    for a class the vector env)."""
+    import inspect
+
+    try:
+        sig = inspect.signature(fn)
+    except (TypeError, ValueError):
+        return  # no signature to read (some builtins): the first call tells
+    try:
+        sig.bind(None)
+    except TypeError:
+        what = "a class taking the vector env" if isinstance(fn, type) else "a function of the observations"
+        raise OptionError(
+            f"the policy {name!r} takes {sig}, but a policy is {what} (one argument), or an object with act(obs)"
+        ) from None
+
+
 def _callable_factory(fn: Any, name: str) -> Callable[[Any], BatchPolicy]:
+    if not callable(fn):
+        raise OptionError(f"the policy {name!r} is a {type(fn).__name__}, not a function, class or policy object")
+    if isinstance(fn, type) or not hasattr(fn, "act"):
+        _check_signature(fn, name)
+
     def make(envs: Any) -> BatchPolicy:
         obj = fn
         # A class or factory taking the env gives a policy object; a plain function acts.
@@ -304,11 +444,13 @@ def policy_factory(spec: Any, vecnormalize: str | None = None) -> tuple[str, Cal
         return spec.lower(), _baseline_factory(named[0], named[1], spec.lower())
     path, _, stats = spec.partition("@")
     if path.endswith(".zip"):
-        if not os.path.exists(path):
+        if not os.path.isfile(path):
             raise OptionError(f"no such SB3 model file: {path!r}")
+        if stats and not os.path.isfile(stats):
+            raise OptionError(f"no such VecNormalize statistics file: {stats!r} (in {spec!r})")
         return os.path.basename(path), _sb3_factory(path, stats or vecnormalize)
     if path.endswith((".pt", ".pth")):
-        if not os.path.exists(path):
+        if not os.path.isfile(path):
             raise OptionError(f"no such torch module file: {path!r}")
         return os.path.basename(path), _torch_factory(path)
     if ":" in spec:

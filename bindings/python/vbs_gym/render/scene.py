@@ -39,6 +39,7 @@ The ``frame`` dict (all SI, depth positive down, pitch positive nose-up)::
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
@@ -133,6 +134,7 @@ class Renderer:
         self._sprites = Sprites(vehicle, self.geometry, width)
         self._fast_paste = True  # False: always the masked path (the tests compare the two)
         self._screen = None
+        self._no_window = False  # human mode without pygame: warned once, shows nothing
         self._clock = None
         self._pygame = None
         self._layout()
@@ -427,13 +429,25 @@ class Renderer:
     def show(self, image: np.ndarray) -> None:
         """Show ``image`` in a pygame window, at most ``render_fps`` frames a second."""
         if self._screen is None:
+            if self._no_window:
+                return
             try:
                 import os
 
                 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
                 import pygame
-            except ImportError as e:  # pragma: no cover - pygame is a declared extra
-                raise ImportError("human rendering needs pygame: pip install 'vbs-gym[render]'") from e
+            except ImportError:
+                # Without the render extra the human mode shows nothing, and says so once: the
+                # env still runs (and Gymnasium's check_env, which renders in every mode of the
+                # metadata, passes whichever extras are installed).
+                self._no_window = True
+                warnings.warn(
+                    "render_mode='human' needs pygame to open its window: pip install 'vbs-gym[render]' "
+                    "(nothing is shown; render_mode='rgb_array' returns the frames without it)",
+                    UserWarning,
+                    stacklevel=3,
+                )
+                return
             self._pygame = pygame
             pygame.display.init()  # the display only: no audio device is opened
             pygame.display.set_caption("vbs-gym")

@@ -11,8 +11,10 @@ trainers also have ``main(argv)`` for the scripts in ``agents/``.
   :mod:`.numpy_plant`, the plant written in NumPy;
 - :mod:`.soak`: ``vbs-gym soak``, a long randomised run that must stay clean;
 - :mod:`.train`: ``vbs-gym train``, Stable-Baselines3 PPO / SAC with the hyperparameter files
-  of ``configs/`` (package data);
-- :mod:`.train_torchrl`: PPO with torchrl (``agents/train_torchrl.py``).
+  of ``configs/`` (package data), and the torchrl backend;
+- :mod:`.train_torchrl`: PPO with torchrl (``vbs-gym train --backend torchrl``);
+- :mod:`.config_files`: the training configs (find one by name, list them, read one);
+- :mod:`.selftest`: ``vbs-gym selftest``, an installation's check in seconds.
 
 The library (everything in :mod:`vbs_gym` outside this package and the ``cli`` dispatcher)
 imports no tool. Tools import the heavy dependencies (torch, Stable-Baselines3, matplotlib)

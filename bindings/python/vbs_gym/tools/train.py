@@ -42,10 +42,13 @@ from typing import Any
 
 import numpy as np
 
+from .._core import OptionError
+from . import config_files
+
 HELP = "train a PPO or SAC policy (Stable-Baselines3) on VBSHover-v1"
 ENV_ID = "VBSHover-v1"
 #: The packaged hyperparameter files (``agents/configs`` in the repository links here).
-CONFIG_DIR = Path(__file__).resolve().parent / "configs"
+CONFIG_DIR = config_files.CONFIG_DIR
 
 # ---------------------------------------------------------------------------------------------
 # Training wrappers (SB3 imported lazily, so that ``vbs-gym --help`` does not import torch)
@@ -149,18 +152,9 @@ def _wrappers():
 
 
 def load_config(path: str | os.PathLike, env_id: str = ENV_ID) -> dict[str, Any]:
-    """Hyperparameters for ``env_id`` from an rl-zoo3-style YAML file."""
-    import yaml
-
-    with open(path, encoding="utf-8") as f:
-        data = yaml.safe_load(f)
-    if not isinstance(data, Mapping):
-        raise ValueError(f"{path}: expected a mapping of env ids to hyperparameters")
-    if env_id in data:
-        return dict(data[env_id])
-    if len(data) == 1:
-        return dict(next(iter(data.values())))
-    raise ValueError(f"{path}: no hyperparameters for {env_id!r} (keys: {', '.join(map(str, data))})")
+    """Hyperparameters for ``env_id`` from a config (:func:`vbs_gym.tools.config_files.load`:
+    the env id's rl-zoo3 section with the trainer's options of the ``vbs-gym`` section)."""
+    return config_files.load(path, env_id)
 
 
 def _schedule(v: Any) -> Any:
@@ -170,23 +164,79 @@ def _schedule(v: Any) -> Any:
     return float(v) if isinstance(v, str) else v
 
 
-def _policy_kwargs(v: Any) -> dict[str, Any]:
+def _policy_kwargs(v: Any, backend: str = "sb3") -> dict[str, Any]:
+    """The config's ``policy_kwargs`` (a dict, or rl-zoo3's Python expression) for ``backend``:
+    ``nn`` is torch.nn for SB3 and flax.linen for SBX (``activation_fn="tanh"`` either way)."""
     if v is None:
         return {}
-    from ..policies import DepthFeatures
+    if backend == "sbx":
+        import flax.linen as nn
 
-    if isinstance(v, str):
+        names: dict[str, Any] = {"nn": nn, "dict": dict}
+    else:
         import torch.nn as nn
 
-        v = eval(v, {"nn": nn, "dict": dict, "DepthFeatures": DepthFeatures})  # noqa: S307 - rl-zoo3 style
+        from ..policies import DepthFeatures
+
+        names = {"nn": nn, "dict": dict, "DepthFeatures": DepthFeatures}
+    if isinstance(v, str):
+        v = eval(v, names)  # noqa: S307 - rl-zoo3 style
     v = dict(v)
     if isinstance(v.get("activation_fn"), str):
-        import torch.nn as nn
-
-        v["activation_fn"] = getattr(nn, v["activation_fn"])
+        name = v["activation_fn"]
+        v["activation_fn"] = getattr(nn, name.lower() if backend == "sbx" else name)
     if isinstance(v.get("features_extractor_class"), str):
-        v["features_extractor_class"] = {"DepthFeatures": DepthFeatures}[v["features_extractor_class"]]
+        v["features_extractor_class"] = names[v["features_extractor_class"]]
     return v
+
+
+#: The algorithms of each backend (``vbs-gym train --backend``, ``--algo``).
+ALGORITHMS = {"sb3": ("ppo", "sac"), "sbx": ("ppo", "sac", "crossq", "tqc")}
+#: The off-policy algorithms (SAC's hyperparameters serve CrossQ and TQC).
+OFF_POLICY = ("sac", "crossq", "tqc")
+
+
+def _algorithm(backend: str, algo: str, threads: int) -> type:
+    """The class of ``algo`` on ``backend``; OptionError for a pair that does not exist."""
+    if backend not in ALGORITHMS:
+        raise OptionError(f"backend must be one of {sorted(ALGORITHMS)} here, got {backend!r}")
+    if algo not in ALGORITHMS[backend]:
+        raise OptionError(f"algo must be one of {ALGORITHMS[backend]} on the {backend} backend, got {algo!r}")
+    if backend == "sb3":
+        import stable_baselines3 as sb3
+
+        return {"ppo": sb3.PPO, "sac": sb3.SAC}[algo]
+    if "jax" not in sys.modules:
+        # XLA's CPU client: as many threads as asked (the torch runs' --threads), set before
+        # JAX starts.
+        flags = os.environ.get("XLA_FLAGS", "")
+        if "intra_op_parallelism_threads" not in flags:
+            os.environ["XLA_FLAGS"] = (
+                f"{flags} --xla_cpu_multi_thread_eigen={'true' if threads > 1 else 'false'} "
+                f"intra_op_parallelism_threads={int(threads)}"
+            ).strip()
+    try:
+        import sbx
+    except ImportError as e:
+        raise ImportError(f"vbs-gym train --backend sbx needs sbx-rl: pip install 'vbs-gym[sbx]' ({e})") from e
+    return {"ppo": sbx.PPO, "sac": sbx.SAC, "crossq": sbx.CrossQ, "tqc": sbx.TQC}[algo]
+
+
+def _accepted(cls: type, kwargs: dict[str, Any], policy_kwargs: dict[str, Any]) -> tuple[dict, dict, list[str]]:
+    """The keyword arguments ``cls`` and its MlpPolicy take, and the names of those they do not
+    (SAC's ``tau`` for CrossQ, which has no target network, or ``log_std_init``)."""
+    import inspect
+
+    takes = set(inspect.signature(cls.__init__).parameters)
+    policy_cls = getattr(cls, "policy_aliases", {}).get("MlpPolicy")
+    policy_takes = set(inspect.signature(policy_cls.__init__).parameters) if policy_cls is not None else None
+    dropped = [k for k in kwargs if k not in takes]
+    dropped_policy = [k for k in policy_kwargs if policy_takes is not None and k not in policy_takes]
+    return (
+        {k: v for k, v in kwargs.items() if k in takes},
+        {k: v for k, v in policy_kwargs.items() if k not in dropped_policy},
+        dropped + [f"policy_kwargs.{k}" for k in dropped_policy],
+    )
 
 
 def _normalize_kwargs(v: Any, gamma: float) -> dict[str, Any] | None:
@@ -221,9 +271,10 @@ def policy_env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def save_model(model: Any, path: str) -> None:
-    """``model.save`` keeping ``vbs_env_kwargs`` in the zip's data."""
-    extra = ["vbs_env_kwargs"] if hasattr(model, "vbs_env_kwargs") else None
-    model.save(path, include=extra)
+    """``model.save`` keeping ``vbs_env_kwargs`` (the environment keywords the policy depends
+    on) and ``vbs_vecnormalize`` (whether it acts on normalised observations) in the zip's data."""
+    extra = [k for k in ("vbs_env_kwargs", "vbs_vecnormalize") if hasattr(model, k)]
+    model.save(path, include=extra or None)
 
 
 def _make_eval_callback(
@@ -350,27 +401,31 @@ def train(
     n_envs: int | None = None,
     hyperparams: Mapping[str, Any] | None = None,
     init_from: str | os.PathLike | None = None,
+    backend: str = "sb3",
 ) -> dict[str, Any]:
-    """Train ``algo`` (``"ppo"`` or ``"sac"``) with the hyperparameters of ``config`` (a YAML
-    path or a dict); returns ``run.json``'s content (paths, seed, timesteps, wall time).
-    ``init_from``: a model ``.zip`` of the same algorithm and policy whose parameters (policy
-    and optimiser) the run starts from (a second training stage, e.g. with other reward
-    weights); the observation statistics start from the ``vecnormalize.pkl`` beside it (if
-    any), the reward's afresh."""
+    """Train ``algo`` (``"ppo"`` or ``"sac"``; on SBX also ``"crossq"`` and ``"tqc"``, with the
+    SAC config's hyperparameters where they apply) with the hyperparameters of ``config`` (a
+    YAML path or a dict) on ``backend`` (``"sb3"``, Stable-Baselines3 on torch, or ``"sbx"``,
+    its JAX port); returns ``run.json``'s content (paths, seed, timesteps, wall time). Both
+    backends write the same outputs (the model zip, its VecNormalize statistics, the curve),
+    and the evaluation loads either. ``init_from`` (SB3 only): a model ``.zip`` of the same
+    algorithm and policy whose parameters (policy and optimiser) the run starts from (a second
+    training stage, e.g. with other reward weights); the observation statistics start from the
+    ``vecnormalize.pkl`` beside it (if any), the reward's afresh."""
+    algo = algo.lower()
+    check_counts(timesteps=timesteps, n_envs=n_envs, threads=threads, eval_freq=eval_freq)
+    if init_from is not None and backend != "sb3":
+        raise OptionError("--init-from: only on the sb3 backend")
+    algo_cls = _algorithm(backend, algo, int(threads))
+
     import torch
-    from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
     from stable_baselines3.common.logger import HumanOutputFormat, Logger
     from stable_baselines3.common.utils import set_random_seed
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from ..policies import ResidualLQRPolicy
     from ..sb3 import VBSVecEnv
 
-    algos = {"ppo": PPO, "sac": SAC}
-    algo = algo.lower()
-    if algo not in algos:
-        raise ValueError(f"algo must be one of {sorted(algos)}, got {algo!r}")
     torch.set_num_threads(int(threads))
     hp = dict(config) if isinstance(config, Mapping) else load_config(config)
     hp.update(hyperparams or {})
@@ -409,19 +464,29 @@ def train(
         kwargs["train_freq"] = tuple(kwargs["train_freq"])
     policy = hp.get("policy", "MlpPolicy")
     if policy == "ResidualLQRPolicy":
+        if backend != "sb3":
+            raise OptionError("ResidualLQRPolicy is a torch policy: only on the sb3 backend")
+        from ..policies import ResidualLQRPolicy
+
         policy = ResidualLQRPolicy
-    model = algos[algo](
+    policy_kwargs = _policy_kwargs(hp.get("policy_kwargs"), backend)
+    if backend != "sb3":
+        kwargs, policy_kwargs, dropped = _accepted(algo_cls, kwargs, policy_kwargs)
+        if dropped:
+            print(f"vbs-gym train: {backend} {algo} takes no {', '.join(dropped)} (left out)", file=sys.stderr)
+    model = algo_cls(
         policy,
         env,
         seed=seed,
         device="cpu",
         verbose=verbose,
         tensorboard_log=os.path.join(out, "tb") if tensorboard else None,
-        policy_kwargs=_policy_kwargs(hp.get("policy_kwargs")),
+        policy_kwargs=policy_kwargs,
         **kwargs,
     )
 
     model.vbs_env_kwargs = policy_env_kwargs(env_kwargs)
+    model.vbs_vecnormalize = bool(norm_kw is not None and norm_kw.get("norm_obs", True))
     if not tensorboard:
         # Without TensorBoard, SB3's own logger still makes an empty folder in the temporary
         # directory (SB3-<date and time>) at every learn(): the same output (the stdout table
@@ -469,6 +534,7 @@ def train(
     env.close()
     run = {
         "algo": algo,
+        "backend": backend,
         "config": os.fspath(config) if not isinstance(config, Mapping) else "dict",
         "hyperparameters": {k: (v if isinstance(v, (int, float, str, bool, list, dict, type(None))) else repr(v)) for k, v in hp.items()},
         "seed": seed,
@@ -492,7 +558,7 @@ def rounded_timesteps(algo: str, total: int, n_envs: int, hp: Mapping[str, Any])
     each of ``n_envs`` environments (default 2048), SAC ``train_freq`` steps of the batch
     (``(k, "step")`` or ``k``; an episode-based ``train_freq`` rounds to the batch only)."""
     total = max(int(total), 1)
-    if algo == "ppo":
+    if algo not in OFF_POLICY:
         chunk = int(hp.get("n_steps", 2048)) * n_envs
     else:
         freq = hp.get("train_freq", 1)
@@ -504,14 +570,37 @@ def rounded_timesteps(algo: str, total: int, n_envs: int, hp: Mapping[str, Any])
     return -(-total // chunk) * chunk
 
 
+def check_counts(**counts: Any) -> None:
+    """OptionError for a step count, batch size or thread count that is not a positive whole
+    number (``eval_freq`` may be 0: off); None means the config's."""
+    for name, v in counts.items():
+        if v is None:
+            continue
+        low = 0 if name == "eval_freq" else 1
+        try:
+            ok = float(v) == int(float(v)) and int(float(v)) >= low
+        except (TypeError, ValueError, OverflowError):
+            ok = False
+        if not ok:
+            flag = "--" + name.replace("_", "-")
+            raise OptionError(f"{flag} must be a whole number >= {low}, got {v!r}")
+
+
 # ---------------------------------------------------------------------------------------------
 # Command line
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--algo", choices=["ppo", "sac"], default="ppo", help="algorithm (default ppo)")
-    p.add_argument("--config", default=None, help="hyperparameter YAML (default: the packaged configs/<algo>.yaml, "
-                   "agents/configs/ in the repository)")
+    p.add_argument("--algo", choices=["ppo", "sac", "crossq", "tqc"], default=None,
+                   help="algorithm (default: the config's, else ppo); crossq and tqc on the sbx backend, with a SAC "
+                   "config's hyperparameters")
+    p.add_argument("--backend", choices=list(CLI_BACKENDS), default=None,
+                   help="trainer (default: the config's, else sb3): sb3 (Stable-Baselines3), sbx (its JAX port, the "
+                   "same SB3 configs), torchrl; rllib runs in its own environment (agents/train_rllib.py)")
+    p.add_argument("--config", default=None, metavar="NAME|PATH",
+                   help="a packaged config by name (vbs-gym train --list-configs) or a YAML path (default: the "
+                   "recommended config of the algorithm and backend: ppo_mlp_estimate, sac_mlp, torchrl_ppo_mlp)")
+    p.add_argument("--list-configs", action="store_true", help="list the packaged configs and exit")
     p.add_argument(
         "--timesteps",
         type=float,
@@ -532,18 +621,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--init-from", default=None, metavar="ZIP", help="start from this model's parameters")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
-    p.add_argument("--progress", dest="progress", action="store_true", default=None, help="SB3's progress bar")
+    p.add_argument("--progress", dest="progress", action="store_true", default=None, help="a progress bar")
     p.add_argument("--no-progress", dest="progress", action="store_false")
     p.add_argument("--no-tensorboard", dest="tensorboard", action="store_false", default=True)
     p.add_argument("-v", "--verbose", type=int, default=1)
 
 
 def default_config(name: str) -> str:
-    """The path of the packaged hyperparameter file ``configs/<name>.yaml``."""
-    path = CONFIG_DIR / f"{name}.yaml"
-    if not path.is_file():
-        raise ValueError(f"no --config given and {path} does not exist")
-    return os.fspath(path)
+    """The path of a packaged config: for ``"ppo"`` or ``"sac"`` the recommended one of that
+    algorithm (:data:`vbs_gym.tools.config_files.DEFAULTS`), else the config of that name."""
+    if name in ("ppo", "sac"):
+        return os.fspath(config_files.default("sb3", name))
+    return os.fspath(config_files.find(name))
 
 
 def _parse_hyperparams(items: Sequence[str]) -> dict[str, Any]:
@@ -553,20 +642,90 @@ def _parse_hyperparams(items: Sequence[str]) -> dict[str, Any]:
     for item in items:
         key, sep, value = item.partition(":")
         if not sep or not key:
-            raise ValueError(f"--hyperparams takes KEY:VALUE, got {item!r}")
-        out[key] = yaml.safe_load(value)
+            raise OptionError(f"--hyperparams takes KEY:VALUE, got {item!r}")
+        try:
+            out[key] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise OptionError(f"--hyperparams {item!r}: the value is not YAML") from None
     return out
+
+
+def list_configs() -> str:
+    """The table of ``vbs-gym train --list-configs``."""
+    rows = [(c.name, f"{c.backend}/{c.algo}", c.status, c.summary) for c in config_files.listing()]
+    width = [max(len(r[i]) for r in rows) for i in range(3)]
+    lines = [f"{'config':<{width[0]}}  {'trainer':<{width[1]}}  {'status':<{width[2]}}  what"]
+    for r in rows:
+        default = any(config_files.DEFAULTS.get(k) == r[0] for k in config_files.DEFAULTS)
+        lines.append(f"{r[0]:<{width[0]}}  {r[1]:<{width[1]}}  {r[2]:<{width[2]}}  {r[3]}{' (default)' if default else ''}")
+    lines.append(f"(packaged in {config_files.CONFIG_DIR}; vbs-gym train --config NAME)")
+    return "\n".join(lines)
+
+
+#: ``vbs-gym train --backend``: the configs' backends, and SBX, which runs the SB3 configs.
+CLI_BACKENDS = ("sb3", "sbx", "torchrl", "rllib")
+
+
+def _fits(config_backend: str, config_algo: str, backend: str, algo: str) -> bool:
+    """Whether a config of (config_backend, config_algo) runs as (backend, algo): itself, an SB3
+    config on SBX, and a SAC config for SBX's CrossQ or TQC."""
+    if backend == "sbx" and config_backend == "sb3":
+        return algo == config_algo or (config_algo == "sac" and algo in OFF_POLICY)
+    return (backend, algo) == (config_backend, config_algo)
+
+
+def resolve_run(args: argparse.Namespace) -> tuple[str, str, Path]:
+    """(backend, algorithm, config path) of a ``vbs-gym train`` command line: the flags where
+    given, else the config's ``vbs-gym`` section, else sb3 and ppo; a flag that does not fit
+    the config is an OptionError."""
+    if args.config is not None:
+        path = config_files.find(args.config)
+        meta = config_files.info(path)
+        backend, algo = args.backend or meta.backend, args.algo or meta.algo
+        if not _fits(meta.backend, meta.algo, backend, algo):
+            flag = "--algo" if backend == meta.backend or (backend == "sbx" and meta.backend == "sb3") else "--backend"
+            raise OptionError(
+                f"{flag} {algo if flag == '--algo' else backend} does not fit the config {path.name}, which is for "
+                f"{meta.backend} {meta.algo}"
+            )
+        return backend, algo, path
+    backend, algo = args.backend or "sb3", args.algo or "ppo"
+    own = "sb3" if backend == "sbx" else backend
+    own_algo = "sac" if backend == "sbx" and algo in OFF_POLICY else algo
+    return backend, algo, config_files.default(own, own_algo)
 
 
 def run(args: argparse.Namespace) -> int:
     """``vbs-gym train``: train, print the run's summary."""
+    if args.list_configs:
+        print(list_configs())
+        return 0
+    backend, algo, config = resolve_run(args)
+    check_counts(timesteps=args.timesteps, n_envs=args.n_envs, threads=args.threads, eval_freq=args.eval_freq)
     progress = sys.stderr.isatty() if args.progress is None else args.progress
-    config = args.config or default_config(args.algo)
+    out = args.out or os.path.join("runs", algo if backend == "sb3" else backend)
+    timesteps = None if args.timesteps is None else int(args.timesteps)
+    if backend == "rllib":
+        raise OptionError(
+            "RLlib runs in an environment of its own (ray[rllib] 2.61 pins gymnasium 1.2.2): install "
+            "'vbs-gym[rllib]' in a separate venv (make test-rllib builds .venv-rllib) and run "
+            f"python agents/train_rllib.py --config {config}"
+        )
+    if backend == "torchrl":
+        unused = [f for f, v in (("--hyperparams", args.hyperparams), ("--init-from", args.init_from)) if v]
+        if unused:
+            raise OptionError(f"{' and '.join(unused)}: not supported by the torchrl backend")
+        from .train_torchrl import train as train_torchrl
+
+        summary = train_torchrl(os.fspath(config), timesteps=timesteps, out=out, seed=args.seed, threads=args.threads,
+                                progress=progress, n_envs=args.n_envs, eval_freq=args.eval_freq)
+        print(json.dumps({k: summary.get(k) for k in ("algo", "seed", "timesteps", "wall_s", "policy")}, indent=2))
+        return 0
     summary = train(
-        args.algo,
+        algo,
         config,
-        timesteps=None if args.timesteps is None else int(args.timesteps),
-        out=args.out or os.path.join("runs", args.algo),
+        timesteps=timesteps,
+        out=out,
         seed=args.seed,
         progress=progress,
         tensorboard=args.tensorboard,
@@ -576,12 +735,15 @@ def run(args: argparse.Namespace) -> int:
         n_envs=args.n_envs,
         hyperparams=_parse_hyperparams(args.hyperparams),
         init_from=args.init_from,
+        backend=backend,
     )
-    print(json.dumps({k: summary[k] for k in ("algo", "seed", "timesteps", "wall_s", "model", "vecnormalize")}, indent=2))
+    print(json.dumps({k: summary[k] for k in ("algo", "backend", "seed", "timesteps", "wall_s", "model", "vecnormalize")},
+                     indent=2))
     return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="train_sb3", description="train PPO or SAC on VBSHover-v1")
-    add_arguments(p)
-    return run(p.parse_args(argv))
+    """``agents/train_sb3.py``: ``vbs-gym train`` with its one-line errors."""
+    from ..cli import main as cli_main
+
+    return cli_main(["train", *(argv if argv is not None else sys.argv[1:])])

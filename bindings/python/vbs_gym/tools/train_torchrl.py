@@ -1,7 +1,7 @@
 """Train PPO with torchrl on VBSHover-v1: GymWrapper over the native vector env.
 
-    python agents/train_torchrl.py --config agents/configs/torchrl_ppo.yaml --out runs/torchrl --seed 0
-    python -m vbs_gym.tools.train_torchrl --timesteps 1e6     # the packaged configs/torchrl_ppo.yaml
+    vbs-gym train --backend torchrl --out runs/torchrl --seed 0     # the packaged torchrl_ppo_mlp.yaml
+    vbs-gym train --config torchrl_ppo_mlp --timesteps 1e6
 
 The environment is ``GymWrapper(gym.make_vec("VBSHover-v1", num_envs=N,
 autoreset_mode="SameStep", ...))`` (the Rust core steps the batch), with a ``RewardScaling``
@@ -37,8 +37,8 @@ Config keys beside the PPO hyperparameters:
   standardises them over each minibatch it is given);
 - ``adam_eps``: Adam's ``eps`` (torch's default 1e-8; SB3's policies use 1e-5).
 
-The keys after ``reward_scale`` are off by default (the packaged ``torchrl_ppo.yaml``;
-``normalize_obs_decay`` is then torchrl's 0.9999), and ``torchrl_ppo_mlp.yaml`` sets them all.
+The keys after ``reward_scale`` are off by default (``normalize_obs_decay`` is then torchrl's
+0.9999), and the packaged ``torchrl_ppo_mlp.yaml`` sets them all.
 The policy is a ``ProbabilisticActor`` (TanhNormal or Normal) over an MLP, the critic a ``ValueOperator``; ``Collector`` (``SyncDataCollector`` before torchrl 0.14) collects ``frames_per_batch`` frames,
 ``GAE`` computes advantages, ``ClipPPOLoss`` is minimised over minibatches drawn without
 replacement from a ``LazyTensorStorage`` replay buffer.
@@ -56,7 +56,6 @@ nothing else imports it.
 
 from __future__ import annotations
 
-import argparse
 import copy
 import json
 import os
@@ -78,7 +77,8 @@ from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor, TanhNorm
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from .train import default_config, load_config, policy_env_kwargs, staggered_start
+from . import config_files
+from .train import check_counts, load_config, policy_env_kwargs, staggered_start
 
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 DEFAULT_NORM_DECAY = 0.9999  # torchrl VecNormV2's own default: a moving average over ~10 k frames
@@ -351,6 +351,7 @@ def _learning_rate(value) -> tuple[float, bool]:
 
 def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1, progress=False, n_envs=None,
           eval_freq=None):
+    check_counts(timesteps=timesteps, n_envs=n_envs, threads=threads, eval_freq=eval_freq)
     torch.set_num_threads(threads)
     torch.manual_seed(seed)
     np.random.seed(seed)
@@ -476,20 +477,10 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description="PPO (torchrl) on VBSHover-v1")
-    p.add_argument("--config", default=None, help="hyperparameter YAML (default: the packaged configs/torchrl_ppo.yaml)")
-    p.add_argument("--timesteps", type=float, default=None)
-    p.add_argument("--out", default="runs/torchrl")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--n-envs", type=int, default=None)
-    p.add_argument("--eval-freq", type=int, default=None)
-    p.add_argument("--threads", type=int, default=1)
-    p.add_argument("--progress", action="store_true")
-    a = p.parse_args(argv)
-    run = train(a.config or default_config("torchrl_ppo"), timesteps=a.timesteps, out=a.out, seed=a.seed,
-                threads=a.threads, progress=a.progress, n_envs=a.n_envs, eval_freq=a.eval_freq)
-    print(json.dumps(run, indent=2))
-    return 0
+    """``agents/train_torchrl.py``: ``vbs-gym train --backend torchrl`` with its one-line errors."""
+    from ..cli import main as cli_main
+
+    return cli_main(["train", "--backend", "torchrl", *(argv if argv is not None else sys.argv[1:])])
 
 
 if __name__ == "__main__":

@@ -3,8 +3,8 @@
 # a payload release 0.12 (the LQG's 0.00, the PID's 0.88), nominal return -267 against the
 # recommended config's -231.
 #
-# PPO residual over the tuned LQG (rl-zoo3 layout; see ppo.yaml for the keys of
-# vbs_gym.tools.train), the structured entry: the action is added to the tuned LQG's pump
+# PPO residual over the tuned LQG (rl-zoo3 layout; the `vbs-gym` section at the end holds
+# this project's keys, which rl-zoo3 ignores), the structured entry: the action is added to the tuned LQG's pump
 # command (action_mode="residual"; the LQG's Kalman filter and gain run in the core beside the
 # step), so the untrained policy's mean is the LQG, and PPO learns where to depart from it (the
 # pumps' dead band and base power, the limits). The observation ends with the LQG's estimate.
@@ -40,6 +40,14 @@ VBSHover-v1:
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
     params: {randomization: {enabled: true}, water: {payload: {enabled: true, release_time: [50.0, 450.0]}}}
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: sb3
+  algo: ppo
+  status: experiment
+  summary: "ppo_lqg_residual trained in a disturbed sea (docs/experiments.md): not better than the nominal residual"
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

@@ -1,5 +1,5 @@
-# PPO residual over the tuned LQG, preference-conditioned (rl-zoo3 layout; see ppo.yaml for
-# the keys of vbs_gym.tools.train): ppo_lqg_residual.yaml's structured entry, with each training
+# PPO residual over the tuned LQG, preference-conditioned (rl-zoo3 layout; the `vbs-gym` section at the end holds
+# this project's keys, which rl-zoo3 ignores): ppo_lqg_residual.yaml's structured entry, with each training
 # episode's objective weights drawn on the whole simplex (preference="simplex", docs/model.md
 # section 12) and shown in the observation, so that one residual policy learns the trade-offs
 # around the LQG. The LQG dives whatever the weights, so the simplex's low arrival-time
@@ -32,6 +32,14 @@ VBSHover-v1:
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
     preference: simplex
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: sb3
+  algo: ppo
+  status: recommended
+  summary: "a preference-conditioned residual over the tuned LQG (weights drawn on the simplex)"
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

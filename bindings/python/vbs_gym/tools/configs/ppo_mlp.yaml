@@ -1,5 +1,5 @@
-# PPO with SB3's plain MlpPolicy on VBSHover-v1 (rl-zoo3 layout; see ppo.yaml for the keys of
-# vbs_gym.tools.train). No custom feature extractor and no LQR structure: the env's default
+# PPO with SB3's plain MlpPolicy on VBSHover-v1 (rl-zoo3 layout; the `vbs-gym` section at the end holds
+# this project's keys, which rl-zoo3 ignores). No custom feature extractor and no LQR structure: the env's default
 # observation (fine-scale depth error and heave velocity, last command, depth-error integral)
 # and its termination cost are what make this learnable (docs/model.md section 12).
 VBSHover-v1:
@@ -28,6 +28,14 @@ VBSHover-v1:
     setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: sb3
+  algo: ppo
+  status: recommended
+  summary: "a plain MLP on the sensors alone (no estimate in the observation)"
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

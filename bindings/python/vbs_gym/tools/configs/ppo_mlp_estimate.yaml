@@ -1,5 +1,5 @@
-# PPO with SB3's plain MlpPolicy on the LQG's information state (rl-zoo3 layout; see ppo.yaml for
-# the keys of vbs_gym.tools.train): the observation ends with the tuned LQG's Kalman estimate
+# PPO with SB3's plain MlpPolicy on the LQG's information state (rl-zoo3 layout; the `vbs-gym` section at the end holds
+# this project's keys, which rl-zoo3 ignores): the observation ends with the tuned LQG's Kalman estimate
 # (obs_estimate, docs/model.md section 12), which the core computes beside the step. Otherwise
 # ppo_mlp.yaml: the fair comparison with the LQG, which sees that estimate.
 VBSHover-v1:
@@ -29,6 +29,14 @@ VBSHover-v1:
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
     obs_estimate: true
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: sb3
+  algo: ppo
+  status: recommended
+  summary: "the default PPO config: a plain MLP on the sensors and the LQG's Kalman estimate (the best single-weight plain MLP)"
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

@@ -1,5 +1,6 @@
 # PPO with SB3's plain MlpPolicy on the LQG's information state, trained in a disturbed sea
-# (rl-zoo3 layout; see ppo.yaml for the keys of vbs_gym.tools.train): ppo_mlp_estimate.yaml with
+# (rl-zoo3 layout; the `vbs-gym` section at the end holds
+# this project's keys, which rl-zoo3 ignores): ppo_mlp_estimate.yaml with
 # domain randomisation and a payload release in every training episode, so that the policy
 # learns to hold the depth where the LQG's model is wrong (after a release, off-nominal
 # parameters), which the classical controllers without integral action cannot. 12 M steps.
@@ -33,6 +34,14 @@ VBSHover-v1:
     # A disturbed sea: domain randomisation (drag, z_G, trim mass, density, noise level) and a
     # 0.5-2 kg payload released at 200-1000 s in every episode.
     params: {randomization: {enabled: true}, water: {payload: {enabled: true}}}
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: sb3
+  algo: ppo
+  status: recommended
+  summary: "ppo_mlp_estimate trained in a disturbed sea (randomised parameters, a payload release)"
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

@@ -1,5 +1,5 @@
-# PPO with SB3's plain MlpPolicy, preference-conditioned (rl-zoo3 layout; see ppo.yaml for the
-# keys of vbs_gym.tools.train): every training episode draws its objective weights and the
+# PPO with SB3's plain MlpPolicy, preference-conditioned (rl-zoo3 layout; the `vbs-gym` section at the end holds
+# this project's keys, which rl-zoo3 ignores): every training episode draws its objective weights and the
 # observation shows them (preference="depth_energy", docs/model.md section 12: the arrival time
 # and the hover error weigh alike, against the pump energy), so one policy learns the trade-off
 # between holding the depth and saving energy. `vbs-gym front --preference-policy` evaluates it
@@ -35,6 +35,14 @@ VBSHover-v1:
     start_depth: [0.0, 62.0]   # exploring starts: at rest at a drawn depth (the evaluation starts at the surface)
     preference: depth_energy
     obs_estimate: true
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: sb3
+  algo: ppo
+  status: recommended
+  summary: "a preference-conditioned plain MLP (weights drawn on the depth-energy line, observed)"
   stagger: true
   eval_freq: 500000
   eval_episodes: 16

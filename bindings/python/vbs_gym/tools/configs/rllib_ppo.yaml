@@ -22,3 +22,11 @@ VBSHover-v1:
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
     threads: 1               # Rust threads per runner's batch: the runners are the parallelism
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: rllib
+  algo: ppo
+  status: recommended
+  summary: "PPO on Ray RLlib (agents/train_rllib.py, its own venv)"

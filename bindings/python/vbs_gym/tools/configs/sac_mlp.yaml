@@ -1,5 +1,5 @@
-# SAC with SB3's plain MlpPolicy on VBSHover-v1 (rl-zoo3 layout; see ppo.yaml for the keys of
-# vbs_gym.tools.train). No custom feature extractor, no LQR structure; the environment settings
+# SAC with SB3's plain MlpPolicy on VBSHover-v1 (rl-zoo3 layout; the `vbs-gym` section at the end holds
+# this project's keys, which rl-zoo3 ignores). No custom feature extractor, no LQR structure; the environment settings
 # of ppo_mlp.yaml (heave/trim set-points through the cubic map, targets in [10, 62] m, 600-step
 # episodes) plus exploring starts, a gentler ballast loop and command smoothing
 # (docs/agents.md, SAC):
@@ -38,6 +38,14 @@ VBSHover-v1:
     start_depth: [0.0, 62.0]   # exploring starts (training only: the evaluation starts at the surface)
     max_episode_steps: 600
     params: {action: {ballast_gain: 0.25, command_weight: 0.5}}
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: sb3
+  algo: sac
+  status: recommended
+  summary: "the default SAC config: a plain MLP, n-step returns, exploring starts"
   stagger: true
   eval_freq: 200000
   checkpoint_freq: 200000

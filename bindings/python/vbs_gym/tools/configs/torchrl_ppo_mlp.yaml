@@ -30,7 +30,6 @@ VBSHover-v1:
   # frame) follows the last ~10 k frames, and with it three seeds of five lost the target or
   # never held it (agents/curves/trials/torchrl_ppo_mlp_decay9999/, docs/agents.md).
   normalize_obs_decay: 1.0
-  stagger: true
   critic_loss: l2
   # SB3's Gaussian: the env clips the sample, the deterministic action is clip(loc). With
   # torchrl's TanhNormal one seed of six did not hold the 10-60 m targets and the others were
@@ -47,6 +46,15 @@ VBSHover-v1:
     setpoint_exponent: 3
     target_depth: [10.0, 62.0]
     max_episode_steps: 600
+
+# This project's keys (vbs_gym.tools.config_files): what the config is, and the trainer's
+# options that rl-zoo3 does not have.
+vbs-gym:
+  backend: torchrl
+  algo: ppo
+  status: recommended
+  summary: "the default torchrl PPO config: ppo_mlp's recipe on torchrl"
+  stagger: true
   eval_freq: 500000
   eval_episodes: 16
   eval_scenarios: [nominal, targets_10_60]
