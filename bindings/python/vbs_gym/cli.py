@@ -14,7 +14,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from .tools import bench, reproduce, selftest, soak, train
+from .tools import bench, bench_train, reproduce, selftest, soak, train
 from .tools import eval as eval_
 from .tools import front as front_
 from .tools import selection
@@ -26,6 +26,7 @@ COMMANDS = {
     "select": selection,
     "reproduce": reproduce,
     "bench": bench,
+    "bench-train": bench_train,
     "soak": soak,
     "train": train,
     "selftest": selftest,
@@ -79,6 +80,13 @@ def requirements(args: argparse.Namespace) -> list[tuple[str, str, str]]:
                 need.append(("vbs-gym train (TensorBoard logs; --no-tensorboard to go without)", "tensorboard", "sb3"))
             if getattr(args, "progress", None):
                 need += [("vbs-gym train --progress", m, "sb3") for m in ("tqdm", "rich")]
+    elif cmd == "bench-train":
+        runs = str(getattr(args, "runs", ""))
+        need += [("vbs-gym bench-train", m, "sb3") for m in ("stable_baselines3", "yaml")]
+        if "sbx-" in runs:
+            need += [("vbs-gym bench-train (the SBX runs; --runs to leave them out)", m, "sbx") for m in ("sbx", "jax")]
+        if "torchrl-" in runs:
+            need += [("vbs-gym bench-train (the torchrl run; --runs to leave it out)", "torchrl", "torchrl")]
     elif cmd == "bench":
         kinds = getattr(args, "kinds", None)
         if kinds is None or "sb3" in kinds:

@@ -402,6 +402,8 @@ def train(
     hyperparams: Mapping[str, Any] | None = None,
     init_from: str | os.PathLike | None = None,
     backend: str = "sb3",
+    callbacks: Sequence[Any] = (),
+    wrap_env: Any = None,
 ) -> dict[str, Any]:
     """Train ``algo`` (``"ppo"`` or ``"sac"``; on SBX also ``"crossq"`` and ``"tqc"``, with the
     SAC config's hyperparameters where they apply) with the hyperparameters of ``config`` (a
@@ -411,7 +413,10 @@ def train(
     and the evaluation loads either. ``init_from`` (SB3 only): a model ``.zip`` of the same
     algorithm and policy whose parameters (policy and optimiser) the run starts from (a second
     training stage, e.g. with other reward weights); the observation statistics start from the
-    ``vecnormalize.pkl`` beside it (if any), the reward's afresh."""
+    ``vecnormalize.pkl`` beside it (if any), the reward's afresh. ``callbacks`` (SB3 callbacks)
+    run beside the run's own, and ``wrap_env`` (a function of a VecEnv) wraps the
+    :class:`~vbs_gym.sb3.VBSVecEnv` under the monitor and the normaliser: the training
+    benchmark (:mod:`vbs_gym.tools.bench_train`) times the phases with them."""
     algo = algo.lower()
     check_counts(timesteps=timesteps, n_envs=n_envs, threads=threads, eval_freq=eval_freq)
     if init_from is not None and backend != "sb3":
@@ -444,7 +449,7 @@ def train(
     venv = VBSVecEnv(n, **env_kwargs)
     venv.seed(seed)
     horizon = int(venv.venv.max_episode_steps)
-    env = VecMonitor(venv)
+    env = VecMonitor(venv if wrap_env is None else wrap_env(venv))
     if hp.get("termination_penalty"):
         env = TerminationPenalty(env, float(hp["termination_penalty"]))
     if hp.get("stagger"):
@@ -500,7 +505,7 @@ def train(
         if norm_kw is not None and norm_kw.get("norm_obs", True) and stats.exists():
             env.obs_rms = VecNormalize.load(os.fspath(stats), venv).obs_rms.copy()
 
-    callbacks = []
+    callbacks = list(callbacks)
     ck = int(float(hp.get("checkpoint_freq", 0) or 0))
     if ck:
         callbacks.append(
