@@ -12,7 +12,7 @@ checkpoints (OUT/checkpoints), an evaluation callback on the baselines' scenario
 
 import sys
 
-from vbs_gym.tools.train import main
+from vbs_gym.cli import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(["train", *sys.argv[1:]]))

@@ -11,7 +11,7 @@ OUT/eval.jsonl, OUT/run.json and TensorBoard scalars in OUT/tb.
 
 import sys
 
-from vbs_gym.tools.train_torchrl import main
+from vbs_gym.cli import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(["train", "--backend", "torchrl", *sys.argv[1:]]))

@@ -9,8 +9,8 @@ metrics of each evaluated scenario with the deterministic policy: 16 episodes, s
 ``agents/curves/baselines.json`` holds the classical controllers on the same scenarios, episodes
 and seeds (``vbs-gym eval --json``), drawn as horizontal lines.
 
-Writes ``docs/img/learning_curves.png`` (against env steps) and
-``docs/img/learning_curves_wall.png`` (against wall time): the mean over seeds per
+Writes ``docs/images/learning_curves.png`` (against env steps) and
+``docs/images/learning_curves_wall.png`` (against wall time): the mean over seeds per
 configuration, with the spread (min to max) shaded; and prints a Markdown table of each
 configuration's last evaluation, mean and standard deviation over seeds.
 """

@@ -4,7 +4,6 @@ Collected only where Ray is importable: ``make test-rllib`` runs it in ``.venv-r
 rllib extra pins gymnasium 1.2.2); the main venv's pytest skips it.
 """
 
-import importlib.util
 import json
 import math
 import os
@@ -69,9 +68,8 @@ def test_make_env_single_and_vector():
 
 @pytest.fixture(scope="module")
 def train_rllib():
-    spec = importlib.util.spec_from_file_location("train_rllib", ROOT / "agents" / "train_rllib.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    from vbs_gym.tools import train_rllib as mod
+
     return mod
 
 

@@ -1,5 +1,5 @@
 """The SB3 trainer's staggered reset (the torchrl trainer's is in test_train_torchrl.py; both
-are ``vbs_gym.tools.train.staggered_start`` on their APIs)."""
+are ``vbs_gym.tools.trainer_common.staggered_start`` on their APIs)."""
 
 from __future__ import annotations
 

@@ -20,145 +20,110 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
 
+/// The Python base classes of an exception besides `VBSGymError` (the root has none: it is an
+/// `Exception`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Base {
+    Exception,
+    Value,
+    Runtime,
+    Type,
+    /// `RuntimeError` and Gymnasium's `ResetNeeded`, so that one `except` catches a step before
+    /// reset whichever layer (the env or a Gymnasium wrapper) saw it first.
+    Reset,
+}
+
+/// The exception tree, written once: each line gives the [`Kind`] variant, the class name, its
+/// base and its docstring. The enum, the type cells, the module's classes and its list
+/// `EXCEPTIONS` (which `vbs_gym/__init__.py` exports) are all generated from it.
 macro_rules! exceptions {
-    ($($static:ident => $name:literal),* $(,)?) => {
-        $(static $static: PyOnceLock<Py<PyType>> = PyOnceLock::new();)*
+    ($($kind:ident => $name:literal, $base:ident, $doc:expr;)*) => {
+        /// Which exception to raise.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Kind {
+            $($kind,)*
+        }
+
+        /// (kind, class name, base, docstring) of every exception, the root first.
+        const TREE: &[(Kind, &str, Base, &str)] = &[$((Kind::$kind, $name, Base::$base, $doc),)*];
+
+        fn cell(kind: Kind) -> &'static PyOnceLock<Py<PyType>> {
+            #[allow(non_upper_case_globals)]
+            mod cells {
+                use super::*;
+                $(pub static $kind: PyOnceLock<Py<PyType>> = PyOnceLock::new();)*
+            }
+            match kind {
+                $(Kind::$kind => &cells::$kind,)*
+            }
+        }
     };
 }
 
-exceptions!(
-    ROOT => "VBSGymError",
-    PARAMETER => "ParameterError",
-    ACTION => "ActionError",
-    SHAPE => "ShapeError",
-    OPTION => "OptionError",
-    SNAPSHOT => "SnapshotError",
-    RESET => "ResetNeeded",
-    NON_FINITE => "NonFinitePhysicsError",
-    BUSY => "ConcurrentUseError",
-    DTYPE => "DTypeError",
-    ARGUMENT => "UnknownArgumentError",
-);
-
-/// Which exception to raise.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Root,
-    Parameter,
-    Action,
-    Shape,
-    Option,
-    Snapshot,
-    Reset,
-    NonFinite,
-    Busy,
-    DType,
-    Argument,
-}
-
-fn cell(kind: Kind) -> &'static PyOnceLock<Py<PyType>> {
-    match kind {
-        Kind::Root => &ROOT,
-        Kind::Parameter => &PARAMETER,
-        Kind::Action => &ACTION,
-        Kind::Shape => &SHAPE,
-        Kind::Option => &OPTION,
-        Kind::Snapshot => &SNAPSHOT,
-        Kind::Reset => &RESET,
-        Kind::NonFinite => &NON_FINITE,
-        Kind::Busy => &BUSY,
-        Kind::DType => &DTYPE,
-        Kind::Argument => &ARGUMENT,
-    }
-}
-
-const DOCS: [(Kind, &str, &str); 11] = [
-    (
-        Kind::Root,
-        "VBSGymError",
-        "Base class of every error raised by vbs_gym.",
-    ),
-    (
-        Kind::Parameter,
-        "ParameterError",
-        "A parameter is unknown, has the wrong type or breaks a rule (the message names the field).",
-    ),
-    (
-        Kind::Action,
-        "ActionError",
-        "An action is NaN or infinite (actions must be finite; values outside [-1, 1] are clipped).",
-    ),
-    (
-        Kind::Shape,
-        "ShapeError",
-        "An input array or list has the wrong shape or length.",
-    ),
-    (
-        Kind::Option,
-        "OptionError",
-        "A call option is out of range (threads, reset mask, seeds, state, environment index...).",
-    ),
-    (
-        Kind::Snapshot,
-        "SnapshotError",
-        "A saved (pickled) state cannot be restored.",
-    ),
-    (
-        Kind::Reset,
-        "ResetNeeded",
-        "An environment was stepped when it must be reset first.",
-    ),
-    (
-        Kind::NonFinite,
-        "NonFinitePhysicsError",
+exceptions! {
+    Root => "VBSGymError", Exception,
+        "Base class of every error raised by vbs_gym.";
+    Parameter => "ParameterError", Value,
+        "A parameter is unknown, has the wrong type or breaks a rule (the message names the field).";
+    Action => "ActionError", Value,
+        "An action is NaN or infinite (actions must be finite; values outside [-1, 1] are clipped).";
+    Shape => "ShapeError", Value,
+        "An input array or list has the wrong shape or length.";
+    Option => "OptionError", Value,
+        "A call option is out of range (threads, reset mask, seeds, state, environment index...).";
+    Snapshot => "SnapshotError", Value,
+        "A saved (pickled) state cannot be restored.";
+    Reset => "ResetNeeded", Reset,
+        "An environment was stepped when it must be reset first (also Gymnasium's ResetNeeded).";
+    NonFinite => "NonFinitePhysicsError", Runtime,
         "The physics of an environment went non-finite (NaN or infinite) in a step, raised after \
          the step with on_non_finite=\"raise\". The environment kept its last finite state and its \
          episode terminated; the parameters (often a physics_step too large for them) are the \
-         usual cause.",
-    ),
-    (
-        Kind::Busy,
-        "ConcurrentUseError",
+         usual cause.";
+    Busy => "ConcurrentUseError", Runtime,
         "An environment was used from two threads at once (one thread was inside a step or reset). \
-         Give each thread its own environment, or serialise the calls with a lock.",
-    ),
-    (
-        Kind::DType,
-        "DTypeError",
-        "An input has the wrong dtype or element type (actions must be float32 or float64).",
-    ),
-    (
-        Kind::Argument,
-        "UnknownArgumentError",
-        "An unknown keyword argument was passed to an environment.",
-    ),
-];
+         Give each thread its own environment, or serialise the calls with a lock.";
+    DType => "DTypeError", Type,
+        "An input has the wrong dtype or element type (actions must be float32 or float64).";
+    Argument => "UnknownArgumentError", Type,
+        "An unknown keyword argument was passed to an environment.";
+}
 
-/// Create the classes (with `__module__ = "vbs_gym"`) and add them to the module.
+/// Create the classes (with `__module__ = "vbs_gym"`) and add them to the module, with their
+/// names in `EXCEPTIONS`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     let builtins = py.import("builtins")?;
     let type_ = builtins.getattr("type")?;
-    for (kind, name, doc) in DOCS {
-        let bases = match kind {
-            Kind::Root => PyTuple::new(py, [py.get_type::<PyException>()])?,
-            // Gymnasium's own ResetNeeded too, so that one `except` catches a step before
-            // reset whichever layer (the env or a Gymnasium wrapper) saw it first.
-            Kind::Reset => match py.import("gymnasium.error").and_then(|m| m.getattr("ResetNeeded")) {
-                Ok(gym) => PyTuple::new(py, [root(py)?.into_any(), gym, py.get_type::<PyRuntimeError>().into_any()])?,
-                Err(_) => PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?,
-            },
-            Kind::NonFinite | Kind::Busy => PyTuple::new(py, [root(py)?, py.get_type::<PyRuntimeError>()])?,
-            Kind::DType | Kind::Argument => PyTuple::new(py, [root(py)?, py.get_type::<PyTypeError>()])?,
-            _ => PyTuple::new(py, [root(py)?, py.get_type::<PyValueError>()])?,
-        };
+    for &(kind, name, base, doc) in TREE {
+        let mut bases: Vec<Bound<'_, PyAny>> = Vec::with_capacity(3);
+        if kind != Kind::Root {
+            bases.push(root(py)?.into_any());
+        }
+        match base {
+            Base::Exception => bases.push(py.get_type::<PyException>().into_any()),
+            Base::Value => bases.push(py.get_type::<PyValueError>().into_any()),
+            Base::Runtime => bases.push(py.get_type::<PyRuntimeError>().into_any()),
+            Base::Type => bases.push(py.get_type::<PyTypeError>().into_any()),
+            Base::Reset => {
+                // Gymnasium's ResetNeeded too, where Gymnasium is installed (it is a dependency).
+                if let Ok(gym) = py.import("gymnasium.error").and_then(|e| e.getattr("ResetNeeded")) {
+                    bases.push(gym);
+                }
+                bases.push(py.get_type::<PyRuntimeError>().into_any());
+            }
+        }
         let dict = PyDict::new(py);
         dict.set_item("__module__", "vbs_gym")?;
         dict.set_item("__doc__", doc)?;
-        let cls = type_.call1((name, bases, dict))?.cast_into::<PyType>()?;
+        let cls = type_
+            .call1((name, PyTuple::new(py, bases)?, dict))?
+            .cast_into::<PyType>()?;
         m.add(name, &cls)?;
         let _ = cell(kind).set(py, cls.unbind());
     }
+    let names: Vec<&str> = TREE.iter().map(|t| t.1).collect();
+    m.add("EXCEPTIONS", PyTuple::new(py, names)?)?;
     Ok(())
 }
 

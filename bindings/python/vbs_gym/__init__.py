@@ -12,10 +12,10 @@ multi-objective forms ``mo-vbs-hover-v1``, ``mo-vbs-buoy-v1`` and ``mo-vbs-buoy-
 
 The v0 ids still build (as v1, with a ``DeprecationWarning``).
 
-Errors derive from :class:`VBSGymError` (and from ``ValueError`` or ``TypeError`` where they
-fit): :class:`ParameterError`, :class:`ActionError`, :class:`ShapeError`,
-:class:`OptionError`, :class:`SnapshotError`, :class:`ResetNeeded`, :class:`DTypeError`,
-:class:`UnknownArgumentError`, :class:`NonFinitePhysicsError`, :class:`ConcurrentUseError`.
+Errors derive from :class:`VBSGymError` (and from ``ValueError``, ``RuntimeError`` or
+``TypeError`` where they fit); :data:`EXCEPTIONS` names them all (``ParameterError``,
+``OptionError``, ``ResetNeeded``, ...). The compiled module defines the tree, once
+(``bindings/src/errors.rs``), and this package exports it as it is.
 """
 
 from __future__ import annotations
@@ -28,21 +28,9 @@ from gymnasium.envs.registration import register as _register
 from gymnasium.envs.registration import registry as _registry
 
 from . import _core
+from ._core import OptionError, ParameterError
 from ._config import default_params as _default_params
 from ._config import load_params as _load_params
-from ._core import (
-    ActionError,
-    ConcurrentUseError,
-    DTypeError,
-    NonFinitePhysicsError,
-    OptionError,
-    ParameterError,
-    ResetNeeded,
-    ShapeError,
-    SnapshotError,
-    UnknownArgumentError,
-    VBSGymError,
-)
 from .envs import VBSBuoyEnv, VBSHoverEnv
 from .evaluation import evaluate
 from .evaluation.metrics import OBJECTIVES
@@ -50,6 +38,12 @@ from .evaluation.front import front
 from .vector import VBSBuoyVectorEnv, VBSHoverVectorEnv
 
 __version__ = _core.__version__
+
+#: The names of the exception classes, the root ``VBSGymError`` first; each is an attribute of
+#: this package (``vbs_gym.OptionError``).
+EXCEPTIONS: tuple[str, ...] = tuple(_core.EXCEPTIONS)
+globals().update({_name: getattr(_core, _name) for _name in EXCEPTIONS})
+VBSGymError = _core.VBSGymError  # the root, for readers and type checkers
 
 __all__ = [
     "VBSHoverEnv",
@@ -61,17 +55,8 @@ __all__ = [
     "evaluate",
     "front",
     "OBJECTIVES",
-    "VBSGymError",
-    "ParameterError",
-    "ActionError",
-    "ShapeError",
-    "OptionError",
-    "SnapshotError",
-    "ResetNeeded",
-    "DTypeError",
-    "UnknownArgumentError",
-    "NonFinitePhysicsError",
-    "ConcurrentUseError",
+    "EXCEPTIONS",
+    *EXCEPTIONS,
 ]
 
 #: Steps of the default horizons (episode.max_time / timing.control_period). The ids are

@@ -1,13 +1,61 @@
 """Type stubs of the compiled extension ``vbs_gym._core`` (PyO3 bindings of env-core)."""
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
 import gymnasium.error
 
+__all__ = [
+    "VBSGymError",
+    "ParameterError",
+    "ActionError",
+    "ShapeError",
+    "OptionError",
+    "SnapshotError",
+    "ResetNeeded",
+    "NonFinitePhysicsError",
+    "ConcurrentUseError",
+    "DTypeError",
+    "UnknownArgumentError",
+    "EXCEPTIONS",
+    "BatchEnv",
+    "default_params",
+    "resolve_params",
+    "linearize",
+    "rust_throughput",
+    "observation_scales",
+    "objective_params",
+    "observation_names",
+    "AUV_OBS_DIM",
+    "BUOY_OBS_DIM",
+    "AUV_OBS_NAMES",
+    "BUOY_OBS_NAMES",
+    "INFO_KEYS",
+    "PER_TANK_KEYS",
+    "PER_OBJECTIVE_KEYS",
+    "OBJECTIVE_NAMES",
+    "OBJECTIVE_UNITS",
+    "__version__",
+    "lqg_estimator",
+    "care",
+    "dare",
+    "lqr",
+    "dlqr",
+    "lqe",
+    "dlqe",
+    "c2d",
+    "lqr_design",
+    "BaselinePolicy",
+    "PAPER_Q",
+    "PAPER_R",
+    "DEFAULT_PROCESS_NOISE",
+]
+
 __version__: str
+#: The exception classes' names, the root first (errors.rs writes the tree once).
+EXCEPTIONS: tuple[str, ...]
 AUV_OBS_DIM: int
 BUOY_OBS_DIM: int
 #: The info keys of every step (and reset), in order.
@@ -44,6 +92,7 @@ _Flags = npt.NDArray[np.bool_]
 # (obs, reward, terminated, truncated, info) of a step.
 _StepResult = tuple[_Obs, _Reward, _Flags, _Flags, _Info]
 
+@final
 class BatchEnv:
     """N environments stepped together by the Rust core.
 
@@ -51,15 +100,15 @@ class BatchEnv:
     ConcurrentUseError (and changes nothing); separate batches step in parallel.
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         params_json: str | None = None,
         *,
         base: str = "auv",
         num_envs: int = 1,
         seed: int = 0,
         threads: int = 1,
-    ) -> None: ...
+    ) -> BatchEnv: ...
     @property
     def num_envs(self) -> int: ...
     @property
@@ -137,3 +186,92 @@ def rust_throughput(
     params_json: str | None = None,
     base: str = "auv",
 ) -> tuple[list[float], str]: ...
+
+# -- the baselines (baselines crate): Riccati solvers, the paper's designs, batched policies --
+
+_Matrix = npt.NDArray[np.float64]
+_ArrayIn = npt.ArrayLike
+
+#: The paper's LQR weights (eq. 38): Q's diagonal (6) and R's (2).
+PAPER_Q: list[float]
+PAPER_R: list[float]
+#: The Kalman filter's default process noise intensities (6).
+DEFAULT_PROCESS_NOISE: list[float]
+
+def care(a: _ArrayIn, b: _ArrayIn, q: _ArrayIn, r: _ArrayIn) -> _Matrix:
+    """Stabilising solution X of A'X + XA - XBR^-1B'X + Q = 0."""
+    ...
+
+def dare(a: _ArrayIn, b: _ArrayIn, q: _ArrayIn, r: _ArrayIn) -> _Matrix:
+    """Stabilising solution X of X = A'XA - A'XB(R + B'XB)^-1B'XA + Q."""
+    ...
+
+def lqr(a: _ArrayIn, b: _ArrayIn, q: _ArrayIn, r: _ArrayIn) -> tuple[_Matrix, _Matrix]:
+    """python-control's ``lqr(A, B, Q, R)``: (K, X)."""
+    ...
+
+def dlqr(a: _ArrayIn, b: _ArrayIn, q: _ArrayIn, r: _ArrayIn) -> tuple[_Matrix, _Matrix]:
+    """python-control's ``dlqr(A, B, Q, R)``: (K, X)."""
+    ...
+
+def lqe(a: _ArrayIn, g: _ArrayIn, c: _ArrayIn, qn: _ArrayIn, rn: _ArrayIn) -> tuple[_Matrix, _Matrix]:
+    """python-control's ``lqe(A, G, C, QN, RN)``: (L, P)."""
+    ...
+
+def dlqe(a: _ArrayIn, g: _ArrayIn, c: _ArrayIn, qn: _ArrayIn, rn: _ArrayIn) -> tuple[_Matrix, _Matrix]:
+    """python-control's ``dlqe(A, G, C, QN, RN)``: (L, P), L the predictor gain."""
+    ...
+
+def c2d(a: _ArrayIn, b: _ArrayIn, t: float) -> tuple[_Matrix, _Matrix]:
+    """Zero-order hold at period ``t`` (s): (A_d, B_d)."""
+    ...
+
+def lqr_design(
+    params_json: str | None = None,
+    target_depth: float | None = None,
+    q: Sequence[float] | None = None,
+    r: Sequence[float] | None = None,
+    control_period: float | None = None,
+    base: str = "auv",
+) -> dict[str, Any]:
+    """The paper's LQR design (or other diagonal weights) as a dict of arrays."""
+    ...
+
+@final
+class BaselinePolicy:
+    """A classical controller over a batch ("lqr", "lqg" or "pid"), run in Rust."""
+
+    def __new__(
+        cls,
+        kind: str,
+        num_envs: int = 1,
+        params_json: str | None = None,
+        target_depth: float | None = None,
+        mode: str = "digital",
+        q: Sequence[float] | None = None,
+        r: Sequence[float] | None = None,
+        process_noise: Sequence[float] | None = None,
+        measurement_noise: Sequence[float] | None = None,
+        pid: dict[str, float] | None = None,
+        base: str = "auv",
+    ) -> BaselinePolicy: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def num_envs(self) -> int: ...
+    def act(self, obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
+        """Pump commands (n, tanks) for the observations (n, obs entries), float32."""
+        ...
+    def reset(self, mask: Sequence[bool] | None = None) -> None: ...
+    def design(self) -> dict[str, Any] | None:
+        """The LQR design (dict of arrays); None for the PID."""
+        ...
+    def kalman(self) -> dict[str, Any] | None:
+        """The Kalman filter design of the LQG (dict of arrays); None otherwise."""
+        ...
+    def gain(self) -> _Matrix | None:
+        """The applied 2x6 gain (LQR, LQG); None for the PID."""
+        ...
+    def pid_gains(self) -> dict[str, float] | None:
+        """The PID gains as a dict; None otherwise."""
+        ...

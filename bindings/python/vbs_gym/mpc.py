@@ -295,7 +295,7 @@ def mpc_factory(**options: Any):
     """An evaluation factory (``factory(envs) -> BatchPolicy``) of the MPC."""
 
     def make(envs: Any):
-        from .evaluation.policies import BatchPolicy
+        from .evaluation.batch_policy import BatchPolicy
 
         pol = MPC(envs, **options)
         return BatchPolicy("mpc", pol, pol.reset)

@@ -32,6 +32,7 @@ import numpy as np
 
 from .. import _config
 from .._core import OptionError
+from .batch_policy import BatchPolicy
 
 __all__ = ["BASELINES", "NAMED", "TUNED", "BatchPolicy", "policy_factory", "baseline_kwargs", "policy_kwargs_over"]
 
@@ -93,31 +94,6 @@ def baseline_kwargs(spec: str) -> tuple[str, dict[str, Any]] | None:
         raise OptionError(f"{spec!r}: the PID gain scale must be positive")
     defaults = PID(num_envs=1).gains
     return "pid", {"gains": {k: defaults[k] * scale for k in ("depth_kp", "depth_ki", "depth_kd")}}
-
-
-class BatchPolicy:
-    """A batched policy: ``act(obs) -> actions``, ``reset(mask)``."""
-
-    def __init__(self, name: str, act: Callable[[np.ndarray], Any], reset: Callable[[np.ndarray], None] | None = None):
-        self.name = name
-        self._act = act
-        self._reset = reset
-
-    def act(self, obs: np.ndarray) -> np.ndarray:
-        try:
-            a = np.asarray(self._act(obs), dtype=np.float64)
-            return a.reshape(obs.shape[0], -1)
-        except (TypeError, ValueError) as e:
-            # A policy that is not one (a wrong signature, a non-numeric or misshapen result):
-            # say which, in one line, with the cause chained.
-            raise OptionError(
-                f"the policy {self.name!r} failed on a batch of observations of shape {obs.shape} "
-                f"(it must return one action row per observation row): {type(e).__name__}: {e}"
-            ) from e
-
-    def reset(self, mask: np.ndarray) -> None:
-        if self._reset is not None and mask.any():
-            self._reset(mask)
 
 
 def _baseline_factory(kind: str, kwargs: dict[str, Any] | None = None, name: str | None = None) -> Callable[[Any], BatchPolicy]:

@@ -454,6 +454,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--smoke", action="store_true", help="seconds-long run: batches 1 and 16, 3 short runs")
     p.add_argument("--json", default=None, metavar="FILE", help="also write the results as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--no-eval-suite", dest="eval_suite", action="store_false", default=True,
+                   help="leave out the wall time of the baselines' evaluation suite (--smoke leaves it out too)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -470,6 +472,22 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.quiet,
     )
     print(table(result))
+    if args.eval_suite and not args.smoke:
+        result["eval_suite"] = eval_suite_time()
+        e = result["eval_suite"]
+        print(f"\nvbs-gym eval --policy lqr --policy lqg --policy pid (the whole suite, {e['episodes']} episodes per "
+              f"row, {e['rows']} rows): {e['wall_s']:.1f} s")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))
     return 0
+
+
+def eval_suite_time() -> dict[str, Any]:
+    """The wall time of the baselines on the whole scenario suite (the default ``vbs-gym eval``):
+    what a user waits for the benchmark table of the classical controllers."""
+    from ..evaluation import evaluate
+
+    t0 = time.perf_counter()
+    res = evaluate(["lqr", "lqg", "pid"], progress=False)
+    wall = time.perf_counter() - t0
+    return {"wall_s": round(wall, 2), "rows": len(res.rows), "episodes": int(res.rows[0]["episodes"])}

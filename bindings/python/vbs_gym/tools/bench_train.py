@@ -198,7 +198,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from .._core import OptionError
-    from .train import check_counts
+    from .trainer_common import check_counts
 
     check_counts(ppo_rollouts=args.ppo_rollouts, sac_rollouts=args.sac_rollouts, threads=args.threads)
     known = {label.replace(" ", "-").lower(): (label, b, a, c) for label, b, a, c in RUNS}

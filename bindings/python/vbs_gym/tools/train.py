@@ -43,7 +43,9 @@ from typing import Any
 import numpy as np
 
 from .._core import OptionError
-from . import config_files
+from . import checkpoints, config_files
+from .checkpoints import save_model
+from .trainer_common import check_counts, policy_env_kwargs, staggered_start
 
 HELP = "train a PPO or SAC policy (Stable-Baselines3) on VBSHover-v1"
 ENV_ID = "VBSHover-v1"
@@ -52,29 +54,6 @@ CONFIG_DIR = config_files.CONFIG_DIR
 
 # ---------------------------------------------------------------------------------------------
 # Training wrappers (SB3 imported lazily, so that ``vbs-gym --help`` does not import torch)
-
-
-def staggered_start(obs, num_envs: int, horizon: int, rng: np.random.Generator, step_zero, reset_masked):
-    """Stagger a freshly reset batch: draw k_i uniform over ``[0, horizon)`` and step the batch
-    with zero commands (``step_zero()``, returning the observations), resetting environment ``i``
-    (``reset_masked(mask)``, returning the observations of the whole batch) so that it ends
-    ``k_i`` steps into a fresh episode. Returns the batch's observations after the last step.
-    The vehicles rest where their episodes started meanwhile (neutral, at rest: at the surface,
-    or at an exploring start's depth), so this only shortens the first episode of each;
-    one collection then holds dives and hovering alike. The SB3 trainer's ``StaggeredReset``
-    and the torchrl trainer's ``StaggeredStart`` are this on their two APIs."""
-    k = rng.integers(0, horizon, size=num_envs)
-    last = int(k.max())
-    at = last - k  # the step at which environment i gets its fresh reset
-    for step in range(last):
-        mask = at == step
-        if mask.any():
-            reset_masked(mask)
-        obs = step_zero()
-    mask = at == last
-    if mask.any():
-        obs = np.where(mask[:, None], reset_masked(mask), obs)
-    return obs
 
 
 def _wrappers():
@@ -255,28 +234,6 @@ def _normalize_kwargs(v: Any, gamma: float) -> dict[str, Any] | None:
 # Evaluation callback
 
 
-def policy_env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
-    """The part of the training environments' keywords that a policy needs at evaluation: its
-    action mode and set-point map, and the observation and action sections of ``params`` (a
-    dict or a JSON file's path) where the training set them."""
-    from .._config import load_params
-    from ..evaluation.policies import POLICY_ENV_KEYS, POLICY_PARAM_SECTIONS
-
-    out = {k: env_kwargs[k] for k in POLICY_ENV_KEYS if k != "params" and env_kwargs.get(k) is not None}
-    params = load_params(env_kwargs.get("params"))
-    sections = {k: params[k] for k in POLICY_PARAM_SECTIONS if params.get(k)}
-    if sections:
-        out["params"] = sections
-    return out
-
-
-def save_model(model: Any, path: str) -> None:
-    """``model.save`` keeping ``vbs_env_kwargs`` (the environment keywords the policy depends
-    on) and ``vbs_vecnormalize`` (whether it acts on normalised observations) in the zip's data."""
-    extra = [k for k in ("vbs_env_kwargs", "vbs_vecnormalize") if hasattr(model, k)]
-    model.save(path, include=extra or None)
-
-
 def _make_eval_callback(
     out: str, freq: int, episodes: int, scenarios: Sequence[str], verbose: int, env_kwargs: Mapping[str, Any]
 ):
@@ -292,6 +249,7 @@ def _make_eval_callback(
             super().__init__(verbose)
             self.best = -np.inf
             self.next_at = freq
+            self.last_at: int | None = None
             self.started = time.perf_counter()
 
         def _policy(self):
@@ -325,6 +283,7 @@ def _make_eval_callback(
                 [act], list(scenarios), episodes=episodes, seed=10_000, progress=False, env_kwargs=dict(env_kwargs)
             )
             score = float(np.mean([r["mean_return"] if r["mean_return"] is not None else -1e9 for r in res.rows]))
+            self.last_at = int(self.num_timesteps)
             line: dict[str, Any] = {"timesteps": int(self.num_timesteps), "score": score}
             for r in res.rows:
                 for m in ("depth_rmse_m", "overshoot_m", "settling_time_s", "energy_wh", "success_rate", "mean_return"):
@@ -362,7 +321,9 @@ def _make_eval_callback(
             return True
 
         def _on_training_end(self) -> None:
-            self.evaluate_now()
+            # The final policy, unless the last evaluation was of it already.
+            if self.last_at != self.num_timesteps:
+                self.evaluate_now()
 
     return SuiteEvalCallback()
 
@@ -404,6 +365,7 @@ def train(
     backend: str = "sb3",
     callbacks: Sequence[Any] = (),
     wrap_env: Any = None,
+    _resume: bool = False,
 ) -> dict[str, Any]:
     """Train ``algo`` (``"ppo"`` or ``"sac"``; on SBX also ``"crossq"`` and ``"tqc"``, with the
     SAC config's hyperparameters where they apply) with the hyperparameters of ``config`` (a
@@ -436,6 +398,13 @@ def train(
     hp.update(hyperparams or {})
     out = os.fspath(out)
     os.makedirs(out, exist_ok=True)
+    if not _resume:
+        checkpoints.write_args(out, {
+            "algo": algo, "backend": backend, "config": dict(config) if isinstance(config, Mapping) else os.fspath(config),
+            "timesteps": timesteps, "seed": seed, "threads": threads, "verbose": verbose, "eval_freq": eval_freq,
+            "n_envs": n_envs, "hyperparams": dict(hyperparams or {}), "tensorboard": tensorboard,
+            "init_from": None if init_from is None else os.fspath(init_from),
+        })
     set_random_seed(seed)
 
     n = int(n_envs or hp.get("n_envs", 1))
@@ -479,16 +448,28 @@ def train(
         kwargs, policy_kwargs, dropped = _accepted(algo_cls, kwargs, policy_kwargs)
         if dropped:
             print(f"vbs-gym train: {backend} {algo} takes no {', '.join(dropped)} (left out)", file=sys.stderr)
-    model = algo_cls(
-        policy,
-        env,
-        seed=seed,
-        device="cpu",
-        verbose=verbose,
-        tensorboard_log=os.path.join(out, "tb") if tensorboard else None,
-        policy_kwargs=policy_kwargs,
-        **kwargs,
-    )
+    if _resume:
+        # The checkpoint's model (policy, optimiser, step counter) on these environments, with
+        # the checkpoint's statistics; fresh episodes (the next learn resets the batch).
+        ck_dir = checkpoints.folder(out)
+        model = algo_cls.load(os.path.join(ck_dir, "model.zip"), env=env, device="cpu")
+        model._last_obs = None
+        if norm_kw is not None and os.path.isfile(os.path.join(ck_dir, "vecnormalize.pkl")):
+            saved = VecNormalize.load(os.path.join(ck_dir, "vecnormalize.pkl"), venv)
+            env.obs_rms, env.ret_rms = saved.obs_rms, saved.ret_rms
+        if os.path.isfile(os.path.join(ck_dir, "replay_buffer.pkl")):
+            model.load_replay_buffer(os.path.join(ck_dir, "replay_buffer.pkl"))
+    else:
+        model = algo_cls(
+            policy,
+            env,
+            seed=seed,
+            device="cpu",
+            verbose=verbose,
+            tensorboard_log=os.path.join(out, "tb") if tensorboard else None,
+            policy_kwargs=policy_kwargs,
+            **kwargs,
+        )
 
     model.vbs_env_kwargs = policy_env_kwargs(env_kwargs)
     model.vbs_vecnormalize = bool(norm_kw is not None and norm_kw.get("norm_obs", True))
@@ -497,7 +478,7 @@ def train(
         # directory (SB3-<date and time>) at every learn(): the same output (the stdout table
         # at verbose >= 1, nothing at 0) without a folder.
         model.set_logger(Logger(None, [HumanOutputFormat(sys.stdout)] if verbose >= 1 else []))
-    if init_from is not None:
+    if init_from is not None and not _resume:
         model.set_parameters(os.fspath(init_from), exact_match=True, device="cpu")
         # The policy was trained on observations normalised by stage 1's statistics: start from
         # them (the reward's statistics start afresh, the reward may differ).
@@ -517,18 +498,38 @@ def train(
             )
         )
     ef = int(float(eval_freq if eval_freq is not None else hp.get("eval_freq", 0) or 0))
+    eval_cb = None
     if ef:
         scen = list(hp.get("eval_scenarios") or ["nominal"])
-        callbacks.append(
-            _make_eval_callback(out, ef, int(hp.get("eval_episodes", 8)), scen, verbose, policy_env_kwargs(env_kwargs))
-        )
+        eval_cb = _make_eval_callback(out, ef, int(hp.get("eval_episodes", 8)), scen, verbose,
+                                      policy_env_kwargs(env_kwargs))
+        callbacks.append(eval_cb)
+    resume_every = ck or ef or checkpoints.DEFAULT_RESUME_FREQ
+    resume_cb = checkpoints.make_callback(out, resume_every, env, eval_cb)
+    callbacks.append(resume_cb)
 
     # SB3 collects whole rollouts (PPO: n_steps per environment; SAC: train_freq steps of the
     # batch) and stops at the first one that reaches the total: ask for that many, so that the
     # run trains exactly the steps the progress bar (whose total is learn's) counts.
     total = rounded_timesteps(algo, total, n, kwargs)
+    done = 0
+    if _resume:
+        ck_state = checkpoints.state(out)
+        done = int(ck_state["timesteps"])
+        checkpoints.trim_curve(out, done)
+        if eval_cb is not None:
+            eval_cb.best = float(ck_state.get("best_score", -np.inf))
+            eval_cb.next_at = int(ck_state.get("next_eval_at", (done // ef + 1) * ef))
     t0 = time.perf_counter()
-    model.learn(total, callback=CallbackList(callbacks), progress_bar=progress, tb_log_name=algo)
+    try:
+        model.learn(max(total - done, 1), callback=CallbackList(callbacks), progress_bar=progress, tb_log_name=algo,
+                    reset_num_timesteps=not _resume)
+    except KeyboardInterrupt:
+        # Ctrl-C: the run so far, as a checkpoint that --resume continues from.
+        resume_cb.write()
+        print(f"vbs-gym train: interrupted at {model.num_timesteps} steps; vbs-gym train --resume {out} continues",
+              file=sys.stderr)
+        raise
     wall = time.perf_counter() - t0
     model_path = os.path.join(out, "model.zip")
     save_model(model, model_path)
@@ -558,6 +559,19 @@ def train(
     return run
 
 
+def resume(out: str | os.PathLike, *, progress: bool = False) -> dict[str, Any]:
+    """Continue the run in ``out`` (stopped by Ctrl-C, killed, or a full disk) from its last
+    checkpoint to its total (:mod:`vbs_gym.tools.checkpoints`); returns ``run.json``'s content."""
+    out = os.fspath(out)
+    args = checkpoints.read_args(out)
+    if args.get("backend", "sb3") not in ALGORITHMS:
+        raise OptionError(f"--resume: the {args.get('backend')} backend does not resume")
+    return train(args["algo"], args["config"], timesteps=args["timesteps"], out=out, seed=args["seed"],
+                 progress=progress, tensorboard=args["tensorboard"], threads=args["threads"], verbose=args["verbose"],
+                 eval_freq=args["eval_freq"], n_envs=args["n_envs"], hyperparams=args["hyperparams"],
+                 init_from=args["init_from"], backend=args["backend"], _resume=True)
+
+
 def rounded_timesteps(algo: str, total: int, n_envs: int, hp: Mapping[str, Any]) -> int:
     """``total`` rounded up to a whole number of SB3 rollouts: PPO collects ``n_steps`` steps of
     each of ``n_envs`` environments (default 2048), SAC ``train_freq`` steps of the batch
@@ -575,22 +589,6 @@ def rounded_timesteps(algo: str, total: int, n_envs: int, hp: Mapping[str, Any])
     return -(-total // chunk) * chunk
 
 
-def check_counts(**counts: Any) -> None:
-    """OptionError for a step count, batch size or thread count that is not a positive whole
-    number (``eval_freq`` may be 0: off); None means the config's."""
-    for name, v in counts.items():
-        if v is None:
-            continue
-        low = 0 if name == "eval_freq" else 1
-        try:
-            ok = float(v) == int(float(v)) and int(float(v)) >= low
-        except (TypeError, ValueError, OverflowError):
-            ok = False
-        if not ok:
-            flag = "--" + name.replace("_", "-")
-            raise OptionError(f"{flag} must be a whole number >= {low}, got {v!r}")
-
-
 # ---------------------------------------------------------------------------------------------
 # Command line
 
@@ -601,11 +599,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    "config's hyperparameters")
     p.add_argument("--backend", choices=list(CLI_BACKENDS), default=None,
                    help="trainer (default: the config's, else sb3): sb3 (Stable-Baselines3), sbx (its JAX port, the "
-                   "same SB3 configs), torchrl; rllib runs in its own environment (agents/train_rllib.py)")
+                   "same SB3 configs), torchrl; rllib runs in its own environment (python -m vbs_gym.tools.train_rllib)")
     p.add_argument("--config", default=None, metavar="NAME|PATH",
                    help="a packaged config by name (vbs-gym train --list-configs) or a YAML path (default: the "
                    "recommended config of the algorithm and backend: ppo_mlp_estimate, sac_mlp, torchrl_ppo_mlp)")
     p.add_argument("--list-configs", action="store_true", help="list the packaged configs and exit")
+    p.add_argument("--resume", default=None, metavar="OUT",
+                   help="continue the run in OUT (stopped, killed or out of disk) from its last checkpoint")
     p.add_argument(
         "--timesteps",
         type=float,
@@ -705,6 +705,11 @@ def run(args: argparse.Namespace) -> int:
     if args.list_configs:
         print(list_configs())
         return 0
+    if args.resume is not None:
+        progress = sys.stderr.isatty() if args.progress is None else args.progress
+        summary = resume(args.resume, progress=progress)
+        print(json.dumps({k: summary[k] for k in ("algo", "backend", "seed", "timesteps", "wall_s", "model")}, indent=2))
+        return 0
     backend, algo, config = resolve_run(args)
     check_counts(timesteps=args.timesteps, n_envs=args.n_envs, threads=args.threads, eval_freq=args.eval_freq)
     progress = sys.stderr.isatty() if args.progress is None else args.progress
@@ -714,7 +719,7 @@ def run(args: argparse.Namespace) -> int:
         raise OptionError(
             "RLlib runs in an environment of its own (ray[rllib] 2.61 pins gymnasium 1.2.2): install "
             "'vbs-gym[rllib]' in a separate venv (make test-rllib builds .venv-rllib) and run "
-            f"python agents/train_rllib.py --config {config}"
+            f"python -m vbs_gym.tools.train_rllib --config {config}"
         )
     if backend == "torchrl":
         unused = [f for f, v in (("--hyperparams", args.hyperparams), ("--init-from", args.init_from)) if v]
@@ -745,10 +750,3 @@ def run(args: argparse.Namespace) -> int:
     print(json.dumps({k: summary[k] for k in ("algo", "backend", "seed", "timesteps", "wall_s", "model", "vecnormalize")},
                      indent=2))
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``agents/train_sb3.py``: ``vbs-gym train`` with its one-line errors."""
-    from ..cli import main as cli_main
-
-    return cli_main(["train", *(argv if argv is not None else sys.argv[1:])])

@@ -77,8 +77,8 @@ from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor, TanhNorm
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from . import config_files
-from .train import check_counts, load_config, policy_env_kwargs, staggered_start
+from .config_files import load as load_config
+from .trainer_common import check_counts, policy_env_kwargs, staggered_start
 
 OBS_CLIP = 10.0  # the normalised observation's bound (SB3 VecNormalize's clip_obs)
 DEFAULT_NORM_DECAY = 0.9999  # torchrl VecNormV2's own default: a moving average over ~10 k frames
@@ -139,7 +139,7 @@ class StaggeredStart(_TrainingWrapper):
     """On a full reset, step the batch with zero commands and reset environment ``i`` so that
     it ends ``k_i`` steps into a fresh episode, ``k_i`` uniform over the horizon (its own
     generator, seeded). The vehicles rest where their episodes started meanwhile (see
-    :func:`vbs_gym.tools.train.staggered_start`), so this only shortens the first episode of
+    :func:`vbs_gym.tools.trainer_common.staggered_start`), so this only shortens the first episode of
     each, and one collection holds dives and hovering alike. Partial resets
     (``options["reset_mask"]``) pass through."""
 
@@ -474,14 +474,3 @@ def train(config: str, *, timesteps=None, out="runs/torchrl", seed=0, threads=1,
         f.write("\n")
     env.close()
     return run
-
-
-def main(argv=None) -> int:
-    """``agents/train_torchrl.py``: ``vbs-gym train --backend torchrl`` with its one-line errors."""
-    from ..cli import main as cli_main
-
-    return cli_main(["train", "--backend", "torchrl", *(argv if argv is not None else sys.argv[1:])])
-
-
-if __name__ == "__main__":
-    sys.exit(main())

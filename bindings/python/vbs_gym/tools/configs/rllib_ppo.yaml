@@ -1,5 +1,5 @@
 # PPO with Ray RLlib (new API stack) on VBSHover-v1: the native vector env in each env runner
-# (gym_env_vectorize_mode="vector_entry_point", next-step autoreset). agents/train_rllib.py.
+# (gym_env_vectorize_mode="vector_entry_point", next-step autoreset): python -m vbs_gym.tools.train_rllib.
 VBSHover-v1:
   num_env_runners: 2
   num_envs_per_env_runner: 64
@@ -29,4 +29,4 @@ vbs-gym:
   backend: rllib
   algo: ppo
   status: recommended
-  summary: "PPO on Ray RLlib (agents/train_rllib.py, its own venv)"
+  summary: "PPO on Ray RLlib (python -m vbs_gym.tools.train_rllib, in its own venv)"
