@@ -16,9 +16,14 @@ export PYO3_PYTHON := $(abspath $(PY))
 export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 
-.PHONY: test test-rust test-python lint demo bench venv develop clean fuzz-smoke test-rllib test-morl
+.PHONY: test test-fast test-rust test-python lint stubtest demo bench bench-train venv develop clean fuzz-smoke test-rllib test-morl
 
-test: develop lint test-rust fuzz-smoke test-python test-rllib test-morl
+test: develop lint stubtest test-rust fuzz-smoke test-python test-rllib test-morl
+
+# The quick tiers (a few minutes on two cores after the build): the Rust tests and the Python
+# tests not marked slow (training runs, the wheel build, rl-zoo3, the side venvs' suites are).
+test-fast: develop stubtest test-rust
+	$(PY) -m pytest tests -m "not slow"
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -42,6 +47,10 @@ develop: venv
 lint:
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
+
+# The compiled module's type stubs (bindings/python/vbs_gym/_core.pyi) against the module itself.
+stubtest: develop
+	cd bindings/python && MYPYPATH=. $(abspath $(PY)) -m mypy.stubtest vbs_gym._core
 
 test-rust:
 	cargo test --workspace
@@ -124,6 +133,13 @@ demo: develop
 # stepper) and --bench stage_cost (the parts of one RK4 stage, per 32-lane block).
 bench: develop
 	$(VENV)/bin/vbs-gym bench --json target/bench.json
+
+# Training throughput (vbs-gym bench-train; about 1 minute): SB3, SBX and torchrl PPO on
+# ppo_mlp_estimate / torchrl_ppo_mlp, SB3 and SBX SAC and SBX CrossQ on sac_mlp, the same seed
+# and one thread each, and the split of each run's time (environment, policy and wrappers,
+# update). JSON in target/bench_train.json.
+bench-train: develop
+	$(VENV)/bin/vbs-gym bench-train --json target/bench_train.json
 
 clean:
 	cargo clean

@@ -140,7 +140,7 @@ def test_residual_policy_starts_as_the_lqr():
 
     from vbs_gym.baselines import LQR
     from vbs_gym.sb3 import VBSVecEnv
-    from vbs_gym.policies import DepthFeatures, ResidualLQRPolicy, lqr_obs_gain
+    from vbs_gym.sb3_policies import DepthFeatures, ResidualLQRPolicy, lqr_obs_gain
 
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
@@ -156,14 +156,21 @@ def test_residual_policy_starts_as_the_lqr():
     np.testing.assert_allclose(a, lqr(obs), atol=0.05)  # the residual head starts near zero
 
 
-def test_the_policy_classes_keep_their_former_import_path():
-    """Models saved before vbs_gym.policies pickled vbs_gym.train.ResidualLQRPolicy and
-    vbs_gym.train.DepthFeatures: that path still names the same classes."""
-    import vbs_gym.policies
+def test_the_policy_classes_keep_their_former_import_paths():
+    """Models saved earlier pickled vbs_gym.train.ResidualLQRPolicy, or vbs_gym.policies'
+    classes (renamed vbs_gym.sb3_policies): those paths still name the same classes, the
+    second with a DeprecationWarning."""
+    import importlib
+    import sys
+
+    import vbs_gym.sb3_policies
     import vbs_gym.train
 
-    assert vbs_gym.train.ResidualLQRPolicy is vbs_gym.policies.ResidualLQRPolicy
-    assert vbs_gym.train.DepthFeatures is vbs_gym.policies.DepthFeatures
+    assert vbs_gym.train.ResidualLQRPolicy is vbs_gym.sb3_policies.ResidualLQRPolicy
+    sys.modules.pop("vbs_gym.policies", None)
+    with pytest.warns(DeprecationWarning, match="vbs_gym.sb3_policies"):
+        old = importlib.import_module("vbs_gym.policies")
+    assert old.DepthFeatures is vbs_gym.sb3_policies.DepthFeatures
 
 
 def test_shipped_policy_eval():

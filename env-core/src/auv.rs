@@ -117,23 +117,20 @@ impl Auv {
     /// compiler evaluated the pycnocline's tanh (two divisions) in every lane and selected,
     /// about a tenth of the stepper's time without a pycnocline.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn water_column(
         &self,
         c: &BlockConditions,
         s: &[Lanes; 6],
         t: &Lanes,
         density: impl Fn(f64, f64) -> f64,
-        rho: &mut Lanes,
-        volume: &mut Lanes,
-        w_r: &mut Lanes,
+        out: &mut ColumnAtLanes,
         count: usize,
     ) {
         let count = count.min(LANES);
         for l in 0..count {
-            rho[l] = density(c.water_density[l], s[Z][l]);
-            volume[l] = self.water.volume(self.geometry.volume, c.water_density[l], s[Z][l]);
-            w_r[l] = s[W][l] - self.water.current(&c.lane(l), t[l]);
+            out.rho[l] = density(c.water_density[l], s[Z][l]);
+            out.volume[l] = self.water.volume(self.geometry.volume, c.water_density[l], s[Z][l]);
+            out.w_r[l] = s[W][l] - self.water.current(&c.lane(l), t[l]);
         }
     }
 
@@ -223,31 +220,23 @@ impl Dynamics for Auv {
         for l in 0..count {
             (sin_t[l], cos_t[l]) = crate::trig::sincos(s[THETA][l]);
         }
-        let mut rho = [0.0; LANES];
-        let mut volume = [0.0; LANES];
-        let mut w_r = [0.0; LANES];
+        let mut column = ColumnAtLanes {
+            rho: [0.0; LANES],
+            volume: [0.0; LANES],
+            w_r: [0.0; LANES],
+        };
         match self.water.pycnocline {
-            None => self.water_column(
-                c,
-                s,
-                t,
-                |surface_density, _| surface_density,
-                &mut rho,
-                &mut volume,
-                &mut w_r,
-                count,
-            ),
+            None => self.water_column(c, s, t, |surface_density, _| surface_density, &mut column, count),
             Some(_) => self.water_column(
                 c,
                 s,
                 t,
                 |surface_density, z| self.water.density(surface_density, z),
-                &mut rho,
-                &mut volume,
-                &mut w_r,
+                &mut column,
                 count,
             ),
         }
+        let ColumnAtLanes { rho, volume, w_r } = column;
         let mut drag_f = [0.0; LANES];
         let mut drag_m = [0.0; LANES];
         self.drag.integrals_block(&w_r, &s[Q], &mut drag_f, &mut drag_m, count);
@@ -274,4 +263,12 @@ impl Dynamics for Auv {
             out[M2][l] = flow[1][l];
         }
     }
+}
+
+/// The water column at each lane of a block: the density (kg/m^3), the displaced volume (m^3)
+/// and the heave velocity relative to the current (m/s), down positive.
+struct ColumnAtLanes {
+    rho: Lanes,
+    volume: Lanes,
+    w_r: Lanes,
 }

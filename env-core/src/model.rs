@@ -202,23 +202,47 @@ pub trait Dynamics: Sync + Send {
     }
 }
 
+/// One RK4 step's length and the ballast cap it keeps each tank within.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSpec {
+    /// Step length (s).
+    pub dt: f64,
+    /// The largest ballast magnitude of a tank (kg).
+    pub cap: f64,
+}
+
+/// What an RK4 step of a block starts from besides its state: the first stage `k1` (the
+/// derivatives at the start of the step, with the flows in its ballast rows), the pump flows
+/// held over the step (kg/s) and the time (s).
+#[derive(Debug, Clone, Copy)]
+pub struct BlockStart<'a> {
+    pub k1: &'a [Lanes; 6],
+    pub flow: &'a [Lanes; 2],
+    pub t: &'a Lanes,
+}
+
+/// [`BlockStart`] of one environment.
+#[derive(Debug, Clone, Copy)]
+pub struct Start<'a> {
+    pub k1: &'a State,
+    pub flow: &'a [f64; 2],
+    pub t: f64,
+}
+
 /// [`rk4_step_from`] for lanes `0..count` of a block at once, with the same arithmetic lane by
-/// lane: one RK4 step given its first stage `k1` (the derivatives at the start of the step, with
-/// the flows in its ballast rows; the stepper evaluates it before the pumps, whose pressure limit
-/// needs the depth rate).
+/// lane: one RK4 step given its first stage (the stepper evaluates it before the pumps, whose
+/// pressure limit needs the depth rate).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub fn rk4_block_from<D: Dynamics>(
     d: &D,
     c: &BlockConditions,
     s: &mut [Lanes; 6],
-    k1: &[Lanes; 6],
-    flow: &[Lanes; 2],
-    t: &Lanes,
-    dt: f64,
-    cap: f64,
+    start: BlockStart<'_>,
+    step: StepSpec,
     count: usize,
 ) {
+    let BlockStart { k1, flow, t } = start;
+    let StepSpec { dt, cap } = step;
     // Bounding the lane count lets the compiler drop the bounds checks, so the loops vectorise.
     let count = count.min(LANES);
     let mut k2 = [[0.0; LANES]; 6];
@@ -269,22 +293,14 @@ pub fn rk4_block_from<D: Dynamics>(
 #[inline]
 pub fn rk4_step<D: Dynamics>(d: &D, c: &Conditions, s: &mut State, flow: &[f64; 2], t: f64, dt: f64, cap: f64) {
     let k1 = d.derivatives(c, s, flow, t);
-    rk4_step_from(d, c, s, &k1, flow, t, dt, cap);
+    rk4_step_from(d, c, s, Start { k1: &k1, flow, t }, StepSpec { dt, cap });
 }
 
-/// [`rk4_step`] given its first stage `k1` (as [`rk4_block_from`]).
+/// [`rk4_step`] given its first stage (as [`rk4_block_from`]).
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn rk4_step_from<D: Dynamics>(
-    d: &D,
-    c: &Conditions,
-    s: &mut State,
-    k1: &State,
-    flow: &[f64; 2],
-    t: f64,
-    dt: f64,
-    cap: f64,
-) {
+pub fn rk4_step_from<D: Dynamics>(d: &D, c: &Conditions, s: &mut State, start: Start<'_>, step: StepSpec) {
+    let Start { k1, flow, t } = start;
+    let StepSpec { dt, cap } = step;
     let s2 = axpy(s, 0.5 * dt, k1);
     let k2 = d.derivatives(c, &s2, flow, t + 0.5 * dt);
     let s3 = axpy(s, 0.5 * dt, &k2);

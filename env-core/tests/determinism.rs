@@ -360,3 +360,33 @@ fn step_autoreset_refuses_bad_input_and_changes_nothing() {
     assert!(env.step_autoreset(&actions(n, 0)[..9], &reset, out.buffers()).is_err());
     assert_eq!(env.snapshot(), before, "a refused step must not touch the state");
 }
+
+/// FNV-1a over the bits: a digest that any change of the arithmetic changes.
+fn digest(bits: &[u64]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bits {
+        for byte in b.to_le_bytes() {
+            h ^= byte as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// The trajectory of a fixed run (every random draw and model term in play, the estimate and
+/// the weights too), pinned: a change of the arithmetic anywhere (an operation reordered, a
+/// fused multiply-add where there was none, a kernel that drifts from the others) changes it,
+/// and the value must then be updated on purpose, with the reason in the commit. The kernels,
+/// thread counts and batch sizes give the same bits (the tests above), so every machine gives
+/// this value.
+#[test]
+fn the_trajectory_digest_is_pinned() {
+    let seeds: Vec<u64> = (500..540).collect();
+    let noisy = digest(&trajectory_of(noisy_params(), 40, 1, &seeds, 60));
+    let conditioned = digest(&trajectory_of(conditioned_params(), 40, 2, &seeds, 60));
+    assert_eq!(
+        (noisy, conditioned),
+        (0xb130_8fc6_85a7_ae78, 0xd2fc_10ff_60ed_9002),
+        "the trajectory digests changed: (noisy, conditioned) = ({noisy:#018x}, {conditioned:#018x})"
+    );
+}

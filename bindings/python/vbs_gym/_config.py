@@ -17,11 +17,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TypedDict
 
+import numpy as np
+
 if TYPE_CHECKING:  # Unpack is in typing from Python 3.11; the annotations are not evaluated
     from typing_extensions import Unpack
 
 from . import _core
-from ._core import OptionError, ParameterError, UnknownArgumentError
+from ._core import DTypeError, OptionError, ParameterError, ShapeError, UnknownArgumentError
 from .render import RENDER_MODES  # noqa: F401  (the env metadata's render modes)
 
 OBS_MODES = ("sensors", "state")
@@ -424,3 +426,76 @@ def default_params(vehicle: str = "auv", *, sea: bool = False) -> dict:
         raise ParameterError(f"vehicle must be 'auv' or 'buoy', got {vehicle!r}")
     base = "buoy_sea" if (vehicle == "buoy" and sea) else vehicle
     return json.loads(_core.default_params(base))
+
+
+# ---------------------------------------------------------------------------------------------
+# Call-time checks: of the arguments of reset and step (the envs, the vector envs, VBSVecEnv)
+
+
+def _check_seed(where: str, seed: Any, high: int = 2**64) -> int | None:
+    """None, or a (Python or NumPy) int seed in [0, high) as an int; DTypeError or OptionError
+    otherwise, raised before anything (np_random included) changes."""
+    if seed is None:
+        return None
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise DTypeError(f"{where}: a seed must be an int or None, got {type(seed).__name__}")
+    value = int(seed)
+    if not 0 <= value < high:
+        bound = "2**64" if high == 2**64 else f"2**64 - {2**64 - high}"
+        raise OptionError(f"{where}: a seed must be an int in [0, {bound}), got {value}")
+    return value
+
+
+#: The keys reset ``options`` may hold (the vector environment adds ``reset_mask``).
+RESET_OPTIONS = ("target_depth", "weights")
+
+
+def check_options(where: str, options: Any, allowed: tuple[str, ...] = RESET_OPTIONS) -> dict[str, Any]:
+    """Reset ``options`` as a dict ({} for None): DTypeError if not a dict, OptionError naming an
+    unknown key (with the closest valid one)."""
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise DTypeError(f"{where}: options must be a dict or None, got {type(options).__name__}")
+    for key in options:
+        if key not in allowed:
+            close = difflib.get_close_matches(str(key), allowed, n=1)
+            hint = f" Did you mean {close[0]!r}?" if close else ""
+            raise OptionError(f"{where}: unknown reset option {key!r}.{hint} Valid options: {', '.join(allowed)}.")
+    return options
+
+
+def check_target(where: str, value: Any) -> float:
+    """A target depth from reset options as a float (the core checks the range)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise DTypeError(f"{where}: options['target_depth'] must be a number (m), got {type(value).__name__}")
+    return float(value)
+
+
+def check_weights(where: str, value: Any, config: EnvConfig) -> list[float]:
+    """Objective weights from reset options: the environment must be preference-conditioned, and
+    the weights finite, non-negative, not all zero, one per objective (OptionError, ShapeError
+    or DTypeError otherwise, before anything changes)."""
+    names = REWARD_WEIGHT_KEYS
+    if not config.preference_conditioned:
+        raise OptionError(
+            f"{where}: options['weights'] needs a preference-conditioned environment "
+            "(preference='simplex' or 'depth_energy', which show the weights in the observation); with fixed weights "
+            "set reward_weights=... when you make it"
+        )
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise DTypeError(f"{where}: options['weights'] must be {len(names)} numbers ({', '.join(names)})") from None
+    if arr.shape != (len(names),):
+        raise ShapeError(f"{where}: options['weights'] must have shape ({len(names)},) ({', '.join(names)}), got {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0) or not np.any(arr > 0):
+        raise OptionError(f"{where}: options['weights'] must be finite, >= 0 and not all 0, got {arr.tolist()}")
+    return [float(x) for x in arr]
+
+
+def as_float_action(action: Any) -> Any:
+    """Int arrays are taken as floats, as a list of ints is (one rule for both)."""
+    if isinstance(action, np.ndarray) and action.dtype.kind in "iu":
+        return action.astype(np.float64)
+    return action

@@ -26,7 +26,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices,
 
 from . import _common
 from ._core import OptionError
-from .envs import check_options
+from ._config import check_options
 from .vector import VBSBuoyVectorEnv, VBSHoverVectorEnv
 
 #: env id -> (vector env class, the keywords the id registers).

@@ -18,7 +18,8 @@ from gymnasium.vector.utils import batch_space
 
 from . import _common, _config, _core
 from ._core import NonFinitePhysicsError, OptionError, ResetNeeded
-from .envs import _COMMON_ARGS, _ERRORS, _check_seed, as_float_action, check_options, check_target, check_weights
+from ._config import _check_seed, as_float_action, check_options, check_target, check_weights
+from .envs import _COMMON_ARGS, _ERRORS
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack

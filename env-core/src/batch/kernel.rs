@@ -9,7 +9,10 @@ use super::episode::{measured, note_readings, start_episode, EpisodeDraws, Goal}
 use super::output::{write_info, Dims, StepAccount, StepBuffers};
 use super::parallel::Chunk;
 use crate::layout::{Lane, BLOCK, BLOCK_LEN};
-use crate::model::{rk4_block_from, rk4_step_from, BlockConditions, Dynamics, State, LANES, M1, M2, Q, THETA, W, Z};
+use crate::model::{
+    rk4_block_from, rk4_step_from, BlockConditions, BlockStart, Dynamics, Start, State, StepSpec, LANES, M1, M2, Q,
+    THETA, W, Z,
+};
 use crate::objectives;
 use crate::observation::{Measured, Scales};
 use crate::params::{ActionMode, Params};
@@ -301,7 +304,12 @@ fn step_block<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, r
                 energy[l] += k.pump.power(mean, pressure[l], c.water_density[l]) * dt;
             }
         }
-        rk4_block_from(k.dynamics, &c, &mut s, &k1, &flow, &t, dt, cap, count);
+        let start = BlockStart {
+            k1: &k1,
+            flow: &flow,
+            t: &t,
+        };
+        rk4_block_from(k.dynamics, &c, &mut s, start, StepSpec { dt, cap }, count);
     }
     let mut normals = [[0.0; LANES]; 8];
     let lanes = (chunk.envs - first).min(BLOCK);
@@ -395,7 +403,17 @@ fn step_lane<D: Dynamics>(k: &Kernel<'_, D>, chunk: &mut Chunk<'_>, b: usize, l:
             k1[M1 + tank] = flow[tank];
             energy += k.pump.power(flow[tank], pressure, c.water_density) * dt;
         }
-        rk4_step_from(k.dynamics, &c, &mut s, &k1, &flow, t, dt, cap);
+        rk4_step_from(
+            k.dynamics,
+            &c,
+            &mut s,
+            Start {
+                k1: &k1,
+                flow: &flow,
+                t,
+            },
+            StepSpec { dt, cap },
+        );
     }
     let normals = sensors::reading_normals(&mut chunk.rngs[i], &p.sensors);
     let advanced = Advanced {

@@ -293,7 +293,8 @@ def front(
     and ``preference_policies`` (at the weights of :func:`weight_grid`) in it; see the module
     docstring. Every point and policy runs the same ``episodes`` seeds."""
     from .. import _config
-    from . import SCENARIOS, evaluate, scenario_kwargs
+    from .run import evaluate
+    from .scenarios import SCENARIOS, scenario_kwargs
     from .policies import policy_factory
 
     if isinstance(scenarios, str):

@@ -26,7 +26,7 @@ command, seed, timesteps and wall time). Evaluate with
 ``vbs-gym eval --policy OUT/model.zip@OUT/vecnormalize.pkl``.
 
 The policy classes the configs name (``ResidualLQRPolicy``, ``DepthFeatures``) are in
-:mod:`vbs_gym.policies`; torch and Stable-Baselines3 are imported when a run starts.
+:mod:`vbs_gym.sb3_policies`; torch and Stable-Baselines3 are imported when a run starts.
 """
 
 from __future__ import annotations
@@ -155,7 +155,7 @@ def _policy_kwargs(v: Any, backend: str = "sb3") -> dict[str, Any]:
     else:
         import torch.nn as nn
 
-        from ..policies import DepthFeatures
+        from ..sb3_policies import DepthFeatures
 
         names = {"nn": nn, "dict": dict, "DepthFeatures": DepthFeatures}
     if isinstance(v, str):
@@ -440,7 +440,7 @@ def train(
     if policy == "ResidualLQRPolicy":
         if backend != "sb3":
             raise OptionError("ResidualLQRPolicy is a torch policy: only on the sb3 backend")
-        from ..policies import ResidualLQRPolicy
+        from ..sb3_policies import ResidualLQRPolicy
 
         policy = ResidualLQRPolicy
     policy_kwargs = _policy_kwargs(hp.get("policy_kwargs"), backend)
