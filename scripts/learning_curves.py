@@ -142,7 +142,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("root", nargs="?", default=str(ROOT / "agents" / "curves"))
     p.add_argument("--baselines", action="store_true", help="evaluate the baselines into ROOT/baselines.json first")
-    p.add_argument("--out", default=str(ROOT / "docs" / "img" / "learning_curves.png"))
+    p.add_argument("--out", default=str(ROOT / "docs" / "images" / "learning_curves.png"))
     a = p.parse_args(argv)
     root = Path(a.root)
     bpath = root / "baselines.json"

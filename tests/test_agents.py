@@ -40,6 +40,7 @@ def test_configs_have_one_home_in_the_package():
     assert Path(default_config("ppo")) == CONFIG_DIR / "ppo_mlp_estimate.yaml"
 
 
+@pytest.mark.slow
 def test_train_ppo_cli(tmp_path):
     """`vbs-gym train --algo ppo` (the subcommand), run outside the repository with the packaged
     default config, writes a model, statistics, an evaluation and a checkpoint, and the model
@@ -67,6 +68,7 @@ def test_train_ppo_cli(tmp_path):
     assert list((out / "tb").rglob("events.out.tfevents.*"))
 
 
+@pytest.mark.slow
 def test_train_sac_script(tmp_path):
     """agents/train_sb3.py --algo sac: gradient steps run (learning_starts lowered) and the
     model loads."""
@@ -84,6 +86,7 @@ def test_train_sac_script(tmp_path):
     assert a.shape == (2, 2) and np.all(np.abs(a) <= 1)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("config,env_kwargs", [
     # The recommended plain-MLP config (docs/agents.md): the module keeps its action mode, and
     # the evaluation callback writes the curve.

@@ -11,7 +11,9 @@ import pytest
 import vbs_gym
 from vbs_gym import _core
 from vbs_gym.cli import main
-from vbs_gym.tools import bench, numpy_plant
+from vbs_gym.tools import bench
+
+numpy_plant = bench.numpy_plant()
 
 
 def test_smoke_bench_writes_the_table_and_json(tmp_path, capsys):

@@ -102,6 +102,7 @@ def test_evaluate_finds_the_statistics_beside_a_policy():
     assert res.rows[0]["success_rate"] == 1.0 and res.rows[0]["mean_return"] > -400.0
 
 
+@pytest.mark.slow
 def test_trainer_marks_normalised_models_and_a_missing_statistics_file_is_refused(tmp_path):
     pytest.importorskip("stable_baselines3")
     from vbs_gym.evaluation.policies import policy_factory
@@ -286,6 +287,7 @@ def test_timesteps_refused_in_the_api(tmp_path):
     assert not any(tmp_path.iterdir())  # refused before anything was written
 
 
+@pytest.mark.slow
 def test_train_runs_torchrl_from_the_one_command(tmp_path):
     pytest.importorskip("torchrl")
     proc = _cli(["train", "--backend", "torchrl", "--timesteps", "256", "--n-envs", "4", "--eval-freq", "0",
@@ -294,6 +296,7 @@ def test_train_runs_torchrl_from_the_one_command(tmp_path):
     assert (tmp_path / "t" / "policy.pt").is_file()
 
 
+@pytest.mark.slow
 def test_selftest_passes(tmp_path):
     proc = _cli(["selftest"], cwd=tmp_path)
     assert proc.returncode == 0, proc.stdout + proc.stderr

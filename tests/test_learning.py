@@ -295,6 +295,7 @@ def _run(cmd, timeout=300, **env_vars):
     return p
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo,config,hp,env_kwargs", [
     ("ppo", "ppo_mlp.yaml", ["n_steps:64", "batch_size:512"], {"action_mode": "heave_trim", "setpoint_exponent": 3}),
     ("sac", "sac_mlp.yaml", ["learning_starts:500", "batch_size:64", "buffer_size:10000"],

@@ -20,6 +20,7 @@ def test_readme_has_python_blocks():
     assert len(_blocks()) >= 3
 
 
+@pytest.mark.slow
 def test_readme_python_blocks_run(tmp_path, monkeypatch, capsys):
     pytest.importorskip("stable_baselines3")
     monkeypatch.chdir(ROOT)

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow  # trains, or runs other processes (make test-fast leaves it out)
+
 pytest.importorskip("stable_baselines3")
 
 VBS_GYM = [sys.executable, "-m", "vbs_gym", "train"]

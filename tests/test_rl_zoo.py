@@ -11,6 +11,8 @@ import pytest
 
 from vbs_gym.tools import config_files
 
+pytestmark = pytest.mark.slow  # trains, or runs other processes (make test-fast leaves it out)
+
 SB3_CONFIGS = [c for c in config_files.listing() if c.backend == "sb3"]
 
 

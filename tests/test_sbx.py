@@ -11,6 +11,8 @@ import sys
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.slow  # trains, or runs other processes (make test-fast leaves it out)
+
 pytest.importorskip("sbx")
 
 VBS_GYM = [sys.executable, "-m", "vbs_gym"]

@@ -20,6 +20,8 @@ import pytest
 
 import vbs_gym
 
+pytestmark = pytest.mark.slow  # trains, or runs other processes (make test-fast leaves it out)
+
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 

@@ -8,8 +8,8 @@ of its own, has its own ``main``).
 - :mod:`.eval`: ``vbs-gym eval``, policies on the scenario suite (:func:`vbs_gym.evaluate`);
 - :mod:`.selection`: ``vbs-gym select``, the fixed rule that picks the policy to ship among seeds;
 - :mod:`.reproduce`: ``vbs-gym reproduce``, the paper's experiments into ``docs/reproduction/``;
-- :mod:`.bench`: ``vbs-gym bench``, env-steps/s of every stepper, against
-  :mod:`.numpy_plant`, the plant written in NumPy;
+- :mod:`.bench`: ``vbs-gym bench``, env-steps/s of every stepper, against the plant written in
+  NumPy (the repository's ``benchmarks/numpy_plant.py``, outside the wheel);
 - :mod:`.soak`: ``vbs-gym soak``, a long randomised run that must stay clean;
 - :mod:`.train`: ``vbs-gym train``, Stable-Baselines3 PPO / SAC with the hyperparameter files
   of ``configs/`` (package data), and the torchrl backend;

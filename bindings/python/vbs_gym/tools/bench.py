@@ -9,8 +9,9 @@ a shared machine):
 - ``vector``: the native ``VectorEnv`` (:class:`vbs_gym.vector.VBSHoverVectorEnv`) from Python,
 - ``sb3``: the SB3 adapter (:class:`vbs_gym.sb3.VBSVecEnv`),
 - ``sync``: Gymnasium's ``SyncVectorEnv`` over ``gym.make("VBSHover-v1")``,
-- ``numpy``: a plain NumPy-vectorised implementation of the same plant
-  (:mod:`vbs_gym.tools.numpy_plant`),
+- ``numpy``: a plain NumPy-vectorised implementation of the same plant (the repository's
+  ``benchmarks/numpy_plant.py``, not in the wheel: a benchmark's second implementation of the
+  plant; from an installed package without the repository the kind is left out, with a note),
 
 at each batch size and thread count (``sync`` and ``numpy`` are single-threaded, and ``sync``
 only runs up to ``--sync-max``), plus the fixed cost of one Python call of ``step``.
@@ -20,6 +21,7 @@ Simulated seconds per wall second are env-steps/s times the control period (1 s)
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import platform
@@ -29,7 +31,20 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
-from . import numpy_plant
+
+@functools.lru_cache(maxsize=1)
+def numpy_plant():
+    """The NumPy plant of the repository's ``benchmarks/`` (None outside a checkout)."""
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[4] / "benchmarks" / "numpy_plant.py"
+    if not path.is_file():
+        return None
+    spec = importlib.util.spec_from_file_location("vbs_gym_benchmarks_numpy_plant", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
 
 HELP = "measure env-steps/s of the Rust stepper, VectorEnv, SB3, SyncVectorEnv and NumPy"
 FULL_SIZES = (1, 16, 256, 4096, 16384)
@@ -193,7 +208,7 @@ def prepare_sync(n: int, target_s: float) -> _Prepared:
 
 
 def prepare_numpy(n: int, target_s: float) -> _Prepared:
-    env = numpy_plant.NumpyAUV(n)
+    env = numpy_plant().NumpyAUV(n)
     a = _actions(n)
     return _python_run(lambda: env.step(a), target_s)
 
@@ -462,10 +477,15 @@ def run(args: argparse.Namespace) -> int:
     """``vbs-gym bench``: measure, print the table, write the JSON."""
     sizes = tuple(args.sizes) if args.sizes else (SMOKE_SIZES if args.smoke else FULL_SIZES)
     repeats, seconds = (3, 0.01) if args.smoke else (args.repeats, args.seconds)
+    kinds = tuple(args.kinds)
+    if "numpy" in kinds and numpy_plant() is None:
+        print("vbs-gym bench: the numpy kind needs the repository's benchmarks/numpy_plant.py; left out",
+              file=sys.stderr)
+        kinds = tuple(k for k in kinds if k != "numpy")
     result = measure(
         sizes=sizes,
         threads=tuple(args.threads),
-        kinds=tuple(args.kinds),
+        kinds=kinds,
         repeats=repeats,
         target_s=seconds,
         sync_max=args.sync_max,

@@ -482,9 +482,11 @@ def train(
         model.set_parameters(os.fspath(init_from), exact_match=True, device="cpu")
         # The policy was trained on observations normalised by stage 1's statistics: start from
         # them (the reward's statistics start afresh, the reward may differ).
-        stats = Path(init_from).with_name("vecnormalize.pkl")
-        if norm_kw is not None and norm_kw.get("norm_obs", True) and stats.exists():
-            env.obs_rms = VecNormalize.load(os.fspath(stats), venv).obs_rms.copy()
+        from ..evaluation.policies import find_vecnormalize
+
+        stats = find_vecnormalize(os.fspath(init_from))
+        if norm_kw is not None and norm_kw.get("norm_obs", True) and stats is not None:
+            env.obs_rms = VecNormalize.load(stats, venv).obs_rms.copy()
 
     callbacks = list(callbacks)
     ck = int(float(hp.get("checkpoint_freq", 0) or 0))

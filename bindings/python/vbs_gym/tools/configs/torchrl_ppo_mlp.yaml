@@ -9,9 +9,8 @@
 # frames (docs/agents.md, "Per seed").
 VBSHover-v1:
   n_envs: 64
-  # 9.01 M frames with its evaluations: 12-14 min on the faster of the two AVX2 hosts measured, 23 on
-  # the slower, two runs at a time on the 2-core machine. At 7 M frames (agents/curves/trials/
-  # torchrl_ppo_mlp_7m/) every seed held too, but no final policy met the 10-60 m error.
+  # 9.01 M frames with its evaluations: 12-14 min with two runs sharing two cores. At 7 M frames
+  # every seed held too, but no final policy met the 10-60 m error.
   n_timesteps: !!float 9e6
   frames_per_batch: 16384    # per collection, over all environments (256 steps each)
   minibatch_size: 2048
@@ -28,17 +27,17 @@ VBSHover-v1:
   normalize_obs: true
   # The average over the whole run, as SB3's VecNormalize. torchrl's default decay (0.9999 per
   # frame) follows the last ~10 k frames, and with it three seeds of five lost the target or
-  # never held it (agents/curves/trials/torchrl_ppo_mlp_decay9999/, docs/agents.md).
+  # never held it.
   normalize_obs_decay: 1.0
   critic_loss: l2
   # SB3's Gaussian: the env clips the sample, the deterministic action is clip(loc). With
   # torchrl's TanhNormal one seed of six did not hold the 10-60 m targets and the others were
-  # 0.41-0.86 m off there (agents/curves/trials/torchrl_ppo_mlp_tanh/, docs/agents.md).
+  # 0.41-0.86 m off there.
   action_distribution: normal
   # Left at the trainer's defaults: advantage_normalization (batch: over the whole collection)
-  # and adam_eps (1e-8). SB3's values (minibatch, 1e-5) were tried on the same eight seeds
-  # (agents/curves/trials/torchrl_ppo_mlp_minibatchadv/, docs/agents.md): closer at 10-60 m on
-  # five seeds, further on three, and one seed of eight no longer held the 10-60 m targets.
+  # and adam_eps (1e-8). SB3's values (minibatch, 1e-5) were tried on eight seeds: closer at
+  # 10-60 m on five seeds, further on three, and one seed of eight no longer held the 10-60 m
+  # targets.
   log_std_init: -1.0
   ortho_init: true
   env_kwargs:
