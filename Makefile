@@ -102,30 +102,12 @@ $(MORL_STAMP): pyproject.toml | $(STAMP)
 test-morl: develop $(MORL_STAMP)
 	$(MORL_PY) -m pytest tests/test_morl.py -p no:cacheprovider
 
-# The shipped policies (agents/policies/, see its README) beside the classical controllers: the
-# eval suite's table (runs/demo/eval.json, trace plots runs/demo/trace_*.png), then the front in
-# the objective space on the nominal and 10-60 m scenarios with the preference-conditioned
-# policies at a grid of weights and the hypervolumes (runs/demo/front.json, front_*.png).
-DEMO_POLICY := agents/policies/ppo_lqg_residual.zip@agents/policies/ppo_lqg_residual_vecnormalize.pkl
-# The plain-MLP policies (docs/agents.md): SB3 PPO (on the LQG's estimate, and on the sensors
-# alone), SB3 SAC and torchrl PPO, heave/trim set-points; the preference-conditioned ones.
-DEMO_ESTIMATE := agents/policies/ppo_mlp_estimate.zip@agents/policies/ppo_mlp_estimate_vecnormalize.pkl
-DEMO_PREF := agents/policies/ppo_preference.zip@agents/policies/ppo_preference_vecnormalize.pkl
-DEMO_PREF_RESIDUAL := agents/policies/ppo_lqg_residual_preference.zip@agents/policies/ppo_lqg_residual_preference_vecnormalize.pkl
-DEMO_MLP := agents/policies/ppo_mlp.zip@agents/policies/ppo_mlp_vecnormalize.pkl
-DEMO_SAC := agents/policies/sac_mlp.zip@agents/policies/sac_mlp_vecnormalize.pkl
-DEMO_TORCHRL := agents/policies/torchrl_ppo_mlp.pt
+# The shipped policies (agents/policies/, see its README) against the classical front on the
+# nominal and 10-60 m scenarios, the preference-conditioned ones at a grid of weights: a progress
+# bar, then one screen of summary (each policy beside the classical points it is compared with,
+# intervals, dominance, hypervolumes) and the paths of runs/demo/front.json and its plots.
 demo: develop
-	mkdir -p runs/demo
-	$(VENV)/bin/vbs-gym eval --policy $(DEMO_POLICY) --policy $(DEMO_ESTIMATE) --policy $(DEMO_MLP) \
-		--policy $(DEMO_SAC) --policy $(DEMO_TORCHRL) \
-		--policy lqr --policy lqg --policy pid \
-		--policy lqr_tuned --policy lqg_tuned --policy mpc \
-		--plots runs/demo --json runs/demo/eval.json
-	$(VENV)/bin/vbs-gym front --scenario nominal --scenario targets_10_60 --episodes 16 \
-		--policy $(DEMO_POLICY) --policy $(DEMO_ESTIMATE) --policy $(DEMO_MLP) --policy $(DEMO_TORCHRL) \
-		--preference-policy $(DEMO_PREF) --preference-policy $(DEMO_PREF_RESIDUAL) \
-		--plots runs/demo --json runs/demo/front.json
+	$(VENV)/bin/vbs-gym demo --out runs/demo
 
 # The benchmark table (vbs-gym bench; about 1 minute after the setup): pure Rust, VectorEnv, SB3,
 # SyncVectorEnv and NumPy at batch 1 to 16384, 1 and 2 threads; JSON in target/bench.json. The

@@ -337,7 +337,7 @@ def test_recommended_sb3_configs_train_a_few_thousand_steps(tmp_path, algo, conf
 
 @pytest.mark.parametrize("spec", [
     "agents/policies/ppo_mlp.zip@agents/policies/ppo_mlp_vecnormalize.pkl",
-    "agents/policies/sac_mlp.zip@agents/policies/sac_mlp_vecnormalize.pkl",
+    "agents/policies/ppo_mlp_estimate.zip",
     "agents/policies/torchrl_ppo_mlp.pt",
 ])
 def test_the_shipped_plain_mlp_policies_reach_and_hold_the_target(spec):

@@ -14,7 +14,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from .tools import bench, bench_train, reproduce, selftest, soak, train
+from .tools import bench, bench_train, demo, reproduce, selftest, soak, train
 from .tools import eval as eval_
 from .tools import front as front_
 from .tools import selection
@@ -30,6 +30,7 @@ COMMANDS = {
     "soak": soak,
     "train": train,
     "selftest": selftest,
+    "demo": demo,
 }
 
 
@@ -66,6 +67,9 @@ def requirements(args: argparse.Namespace) -> list[tuple[str, str, str]]:
             need.append((f"vbs-gym {cmd} --policy MODULE.pt", "torch", "torchrl"))
         if "mpc" in policies:
             need.append((f"vbs-gym {cmd} --policy mpc", "osqp", "mpc"))
+    elif cmd == "demo":
+        need += [("vbs-gym demo", m, e) for m, e in (("stable_baselines3", "sb3"), ("torch", "torchrl"),
+                                                      ("moocore", "front"), ("matplotlib", "plots"), ("osqp", "mpc"))]
     elif cmd == "reproduce":
         need.append(("vbs-gym reproduce", "matplotlib", "plots"))
     elif cmd == "train":

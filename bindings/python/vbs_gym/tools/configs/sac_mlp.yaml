@@ -12,7 +12,7 @@
 #   proportion to set-point errors up to 0.33 kg. The policy file carries both.
 # - The learning rate falls linearly from 1e-3 to 0, so late updates move the policy less: with
 #   a fixed rate the seeds reached the target and lost it again.
-# - Checkpoints every 0.2 M steps: the shipped sac_mlp.zip is seed 1's at 1.0 M steps.
+# - Checkpoints every 0.2 M steps: seed 1's at 1.0 M steps was the one that met the targets.
 # Result (seeds 1-4, 1.2 M steps, about 29 minutes each on one core): not robust; one seed meets
 # every target at one checkpoint, none at its last evaluation; docs/agents.md.
 VBSHover-v1:
