@@ -23,7 +23,8 @@ def test_demo_prints_one_screen_and_writes_the_front(tmp_path):
                            "--no-progress"], cwd=ROOT, capture_output=True, text=True, timeout=600, env=env)
     assert proc.returncode == 0, proc.stderr[-3000:]
     lines = proc.stdout.rstrip().splitlines()
-    assert len(lines) <= 45 and max(len(ln) for ln in lines) <= 140, proc.stdout
+    # One screen: at most 45 lines, the table's no wider than 140 columns (the paths are the user's).
+    assert len(lines) <= 45 and max(len(ln) for ln in lines if str(tmp_path) not in ln) <= 140, proc.stdout
     from vbs_gym.tools.demo import POLICIES, PREFERENCE_POLICIES
 
     for name in POLICIES:
@@ -34,4 +35,5 @@ def test_demo_prints_one_screen_and_writes_the_front(tmp_path):
     assert sum(ln.startswith("hypervolume: classical") for ln in lines) == 2
     front = json.loads((tmp_path / "front.json").read_text())
     assert set(front["scenarios"]) == {"nominal", "targets_10_60"}
-    assert str(tmp_path / "front.json") in lines[-1] and (tmp_path / "front_nominal.png").is_file()
+    assert any(ln.endswith(str(tmp_path / "front.json")) for ln in lines)
+    assert (tmp_path / "front_nominal.png").is_file() and any(ln.endswith("front_nominal.png") for ln in lines)

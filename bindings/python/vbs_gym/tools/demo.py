@@ -114,5 +114,7 @@ def run(args: argparse.Namespace) -> int:
     plots = sorted(str(p) for p in out.glob("front_*.png"))
     print(f"\n{args.episodes} episodes per row, seeds 0-{args.episodes - 1}; intervals 95 % bootstrap; the return at "
           "weights (1, 1, 1)")
-    print(f"the whole front: {json_path}" + (f"; plots: {', '.join(plots)}" if plots else ""))
+    print(f"the whole front: {json_path}")
+    for i, path in enumerate(plots):
+        print(f"{'plots:' if i == 0 else '':<16} {path}")
     return 0
