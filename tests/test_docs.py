@@ -102,3 +102,12 @@ def test_user_docs_speak_of_todays_code():
                     r"the issue's targets", r"shipped before", r"\bwas shipped\b", r"the faster of the two"):
         found = re.findall(pattern, text, flags=re.I)
         assert not found, (pattern, found[:3])
+
+
+def test_the_agents_folder_stays_small():
+    # The shipped policies, their curves and the tables the docs cite: at most 500 kB.
+    total = 0
+    for folder, dirs, files in __import__("os").walk(ROOT / "agents"):
+        dirs[:] = [d for d in dirs if d != "__pycache__"]
+        total += sum((Path(folder) / f).lstat().st_size for f in files)
+    assert total <= 500_000, total
