@@ -20,20 +20,9 @@ import numpy as np
 
 from .. import _config, _core
 from .._core import OptionError
-from .metrics import (
-    CI_METRICS,
-    METRICS,
-    OBJECTIVES,
-    ROBUST_METRICS,
-    Traces,
-    aggregate,
-    bootstrap_ci,
-    cvar,
-    episode_metrics,
-)
+from .metrics import CI_METRICS, METRICS, OBJECTIVES, ROBUST_METRICS, Traces, aggregate, episode_metrics
 from .policies import BASELINES, BatchPolicy, policy_factory, policy_kwargs_over
 from .scenarios import SCENARIOS, scenario_kwargs
-
 
 
 def run_policy(
