@@ -301,3 +301,33 @@ def test_selftest_passes(tmp_path):
     proc = _cli(["selftest"], cwd=tmp_path)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "all checks passed" in proc.stdout and "FAIL" not in proc.stdout
+
+
+def test_the_sb3_adapter_steps_the_same_bits_as_the_native_same_step_env():
+    # VBSVecEnv's own path (the core's arrays, its same-step reset) against the native vector
+    # env's SAME_STEP autoreset: the same observations, rewards, dones and terminal observations.
+    pytest.importorskip("stable_baselines3")
+    from vbs_gym.sb3 import VBSVecEnv
+
+    n, kw = 6, dict(sensor_noise=True, max_episode_steps=25, target_depth=(5.0, 30.0))
+    adapter = VBSVecEnv(n, **kw)
+    adapter.seed(11)
+    native = gym.make_vec("VBSHover-v1", num_envs=n, autoreset_mode="same_step", **kw)
+    a_obs = adapter.reset()
+    n_obs, _ = native.reset(seed=[11 + i for i in range(n)])
+    np.testing.assert_array_equal(a_obs, n_obs)
+    rng = np.random.default_rng(3)
+    ends = 0
+    for _ in range(80):
+        act = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
+        adapter.step_async(act)
+        a_obs, a_rew, a_done, a_infos = adapter.step_wait()
+        n_obs, n_rew, n_term, n_trunc, n_info = native.step(act)
+        np.testing.assert_array_equal(a_obs, n_obs)
+        np.testing.assert_array_equal(a_rew, n_rew.astype(np.float32))
+        np.testing.assert_array_equal(a_done, n_term | n_trunc)
+        for i in np.flatnonzero(a_done):
+            ends += 1
+            np.testing.assert_array_equal(a_infos[i]["terminal_observation"], n_info["final_obs"][i])
+            assert a_infos[i]["TimeLimit.truncated"] == bool(n_trunc[i] and not n_term[i])
+    assert ends >= n  # every environment ended at least once

@@ -139,22 +139,28 @@ class VBSVecEnv(VecEnv):
     def step_wait(self) -> VecEnvStepReturn:
         actions = self._actions
         self._actions = None
-        obs, reward, terminated, truncated, info = self.venv.step(actions)
+        # The vector env's arrays as the core wrote them (fresh arrays, no Gymnasium info dict).
+        obs, reward, terminated, truncated, info, faults = self.venv._step_raw(actions)
         dones = terminated | truncated
-        infos = self._rows(info)
-        for row, time_limit in zip(infos, (truncated & ~terminated).tolist()):
-            row["TimeLimit.truncated"] = time_limit
+        time_limits = (truncated & ~terminated).tolist()
+        if self.info_keys:
+            infos = _common.info_rows(info, self.info_keys)
+            for row, time_limit in zip(infos, time_limits):
+                row["TimeLimit.truncated"] = time_limit
+        else:
+            # What SB3 reads of every step, built in one pass (the rest only where an episode ends).
+            infos = [{"TimeLimit.truncated": t} for t in time_limits]
         if dones.any():
             success = ~terminated & (np.abs(info["depth_error"]) <= self.success_tolerance)
             for i in np.flatnonzero(dones):
                 infos[i]["is_success"] = bool(success[i])
-        if "non_finite" in info:
-            for i in np.flatnonzero(info["non_finite"]):
+        if faults.any():
+            for i in np.flatnonzero(faults):
                 infos[i]["non_finite"] = True
         if dones.any():
             for i in np.flatnonzero(dones):
                 infos[i]["terminal_observation"] = obs[i].copy()
-            r_obs, r_info = self.venv.reset(options={"reset_mask": dones})
+            r_obs, r_info = self.venv._reset_raw(dones)
             obs[dones] = r_obs[dones]
             if self.info_keys:
                 for i in np.flatnonzero(dones):

@@ -250,6 +250,54 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         if self.render_mode is not None:
             self._last_info = {k: info[k].copy() for k in _common.INFO_KEYS}
 
+    # -- the SB3 adapter's path: the arrays, without Gymnasium's info dict -----------------------
+
+    def _step_raw(self, actions):
+        """The DISABLED step's arrays ``(obs, reward, terminated, truncated, info, faults)``, the
+        core's info arrays as they are, without Gymnasium's info dict and its masks:
+        :class:`vbs_gym.sb3.VBSVecEnv` reads them at once and builds its own per-environment
+        infos. The same checks, bits, render and non-finite handling as :meth:`step`."""
+        if not self._has_reset:
+            raise ResetNeeded(f"{self._env_name} vector env: call reset() before step()")
+        if self._autoreset.any():
+            idx = np.flatnonzero(self._autoreset).tolist()
+            raise ResetNeeded(
+                f"environments {idx} have terminated or truncated: with autoreset_mode=DISABLED reset "
+                "them first, with reset(options={'reset_mask': mask})"
+            )
+        obs, reward, terminated, truncated, info = self._core.step(as_float_action(actions))
+        faults = self._core.faults()
+        if self._history is not None:
+            obs = self._history.push(obs).copy()
+        self._keep_info(info)
+        self._autoreset = terminated | truncated
+        self._after_step(faults)
+        return obs, reward, terminated, truncated, info, faults
+
+    def _reset_raw(self, mask: np.ndarray):
+        """Reset the environments of ``mask`` (a bool array selecting at least one, already
+        reset once), continuing their random streams: ``(obs, info)`` of the whole batch, the
+        core's info arrays as they are (the adapter's same-step reset)."""
+        obs, info = self._reset_rows(mask, None)
+        if self._history is not None:
+            obs = self._history.restart(obs, mask).copy()
+        if self.render_mode == "human":
+            self.render()
+        return obs, info
+
+    def _after_step(self, faults: np.ndarray) -> None:
+        """What every step does last: the human window, and the non-finite physics raised when
+        ``on_non_finite="raise"``."""
+        if self.render_mode == "human":
+            self.render()
+        if faults.any() and self.config.on_non_finite == "raise":
+            idx = np.flatnonzero(faults).tolist()
+            raise NonFinitePhysicsError(
+                f"{self._env_name} vector env: the physics of environments {idx} went non-finite in this step; "
+                "their episodes terminated at the last finite state (they are reset as the autoreset mode "
+                "says). The parameters are the usual cause, e.g. a timing.physics_step too large for them."
+            )
+
     # -- Gymnasium API -------------------------------------------------------------------------
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
@@ -431,15 +479,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             # they are reset already, and the flag is in final_info, as SyncVectorEnv has it).
             out_info["non_finite"] = faults.copy()
             out_info["_non_finite"] = faults.copy()
-        if self.render_mode == "human":
-            self.render()
-        if faults.any() and self.config.on_non_finite == "raise":
-            idx = np.flatnonzero(faults).tolist()
-            raise NonFinitePhysicsError(
-                f"{self._env_name} vector env: the physics of environments {idx} went non-finite in this step; "
-                "their episodes terminated at the last finite state (they are reset as the autoreset mode "
-                "says). The parameters are the usual cause, e.g. a timing.physics_step too large for them."
-            )
+        self._after_step(faults)
         return self._out(obs, reward, terminated, truncated, out_info)
 
     def render(self):
