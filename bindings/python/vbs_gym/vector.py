@@ -259,19 +259,25 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
         infos. The same checks, bits, render and non-finite handling as :meth:`step`."""
         if not self._has_reset:
             raise ResetNeeded(f"{self._env_name} vector env: call reset() before step()")
+        out = self._step_disabled(as_float_action(actions))
+        self._after_step(out[-1])
+        return out
+
+    def _step_disabled(self, actions):
+        """The DISABLED mode's step (``actions`` already taken as floats): the core's arrays and
+        its faults; a finished environment that was not reset is refused."""
         if self._autoreset.any():
             idx = np.flatnonzero(self._autoreset).tolist()
             raise ResetNeeded(
                 f"environments {idx} have terminated or truncated: with autoreset_mode=DISABLED reset "
                 "them first, with reset(options={'reset_mask': mask})"
             )
-        obs, reward, terminated, truncated, info = self._core.step(as_float_action(actions))
+        obs, reward, terminated, truncated, info = self._core.step(actions)
         faults = self._core.faults()
         if self._history is not None:
             obs = self._history.push(obs).copy()
         self._keep_info(info)
         self._autoreset = terminated | truncated
-        self._after_step(faults)
         return obs, reward, terminated, truncated, info, faults
 
     def _reset_raw(self, mask: np.ndarray):
@@ -461,18 +467,7 @@ class _VBSVectorEnv(gym.vector.VectorEnv):
             self._keep_info(out_info)
             self._autoreset = done
         else:  # DISABLED
-            if self._autoreset.any():
-                idx = np.flatnonzero(self._autoreset).tolist()
-                raise ResetNeeded(
-                    f"environments {idx} have terminated or truncated: with autoreset_mode=DISABLED reset "
-                    "them first, with reset(options={'reset_mask': mask})"
-                )
-            obs, reward, terminated, truncated, info = self._core.step(actions)
-            faults = self._core.faults()
-            if self._history is not None:
-                obs = self._history.push(obs).copy()
-            self._keep_info(info)
-            self._autoreset = terminated | truncated
+            obs, reward, terminated, truncated, info, faults = self._step_disabled(actions)
             out_info = self._masks(all_true, info)
         if faults.any() and mode != AutoresetMode.SAME_STEP:
             # Those environments kept their last finite state and terminated (with SAME_STEP
